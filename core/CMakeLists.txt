@@ -1,0 +1,20 @@
+add_library(lightguide_core
+  detector.cpp
+  exr_image.cpp
+  fresnel.cpp
+  material.cpp
+  materials/absorber.cpp
+  materials/dielectric.cpp
+  materials/lambertian.cpp
+  materials/mirror.cpp
+  mesh.cpp
+  photon_tracer.cpp
+  sampling.cpp
+  scene.cpp
+  shapes.cpp
+  sources/collimated_disc.cpp
+  sources/lambertian_area.cpp
+  sources/point.cpp
+)
+target_include_directories(lightguide_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lightguide_core PUBLIC embree Eigen3::Eigen TBB::tbb PRIVATE OpenEXR::OpenEXR)

@@ -1,0 +1,17 @@
+// Absorber: a black surface; every photon that reaches it is absorbed. No parameters.
+#include "core/material.h"
+
+namespace lg {
+namespace {
+
+class absorber final : public material {
+ public:
+  scatter_result sample(const interaction&, pcg32&) const override { return {}; }
+  std::string to_string() const override { return "absorber"; }
+};
+
+}  // namespace
+
+std::unique_ptr<material> make_absorber() { return std::make_unique<absorber>(); }
+
+}  // namespace lg

@@ -1,0 +1,63 @@
+// Forward photon tracing: photons leave the sources and are followed through reflections,
+// refractions and media until they are detected, absorbed, escape or hit the bounce cap.
+// Every interaction is sampled analogously, so all photons carry the same flux and the tallies
+// are integer counts: sums are exact and independent of thread count and order.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/scene.h"
+
+namespace lg {
+
+struct trace_settings {
+  uint64_t photons = 1'000'000;
+  uint64_t seed = 1;
+  int threads = 0;           // 0 = all cores
+  int max_bounces = 10'000;  // surface interactions before a photon is terminated
+  int batches = 16;          // independent batches for standard errors (photon i -> i % batches)
+  const std::atomic<bool>* cancel = nullptr;
+  // Called on the calling thread about ten times a second with photons done so far.
+  std::function<void(uint64_t done, uint64_t total)> progress;
+};
+
+// Where every photon ended. emitted = detected + absorbed + escaped + terminated exactly.
+struct photon_ledger {
+  uint64_t emitted = 0;
+  uint64_t detected = 0;    // stopped by an absorbing detector's front side
+  uint64_t escaped = 0;     // left the scene
+  uint64_t terminated = 0;  // bounce cap
+  std::vector<uint64_t> absorbed_surface;  // per material
+  std::vector<uint64_t> absorbed_bulk;     // per medium
+  uint64_t absorbed_detector_back = 0;     // reached an absorbing detector from behind
+  uint64_t absorbed() const;
+  bool closes() const { return emitted == detected + absorbed() + escaped + terminated; }
+  void merge(const photon_ledger& o);
+};
+
+struct detector_counts {
+  int cells = 0;
+  int batches = 0;
+  std::vector<uint64_t> counts;  // [batch * cells + cell]
+  uint64_t total() const;
+  uint64_t cell_total(int cell) const;
+};
+
+struct trace_result {
+  double photon_flux_lm = 0.0;  // flux carried by each photon
+  uint64_t photons_requested = 0;
+  bool complete = true;         // false if cancelled
+  int batches = 0;
+  std::vector<uint64_t> batch_photons;  // photons traced per batch
+  photon_ledger ledger;
+  std::vector<detector_counts> detectors;
+  uint64_t segments = 0;  // ray segments traced (rtcIntersect1 calls)
+  double seconds = 0.0;
+};
+
+trace_result trace_photons(const scene& s, const trace_settings& settings);
+
+}  // namespace lg

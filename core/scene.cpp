@@ -1,0 +1,222 @@
+#include "core/scene.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cstdio>
+#include <stdexcept>
+
+#include "core/shapes.h"
+
+namespace lg {
+namespace {
+
+void embree_error(void*, RTCError code, const char* msg) {
+  std::fprintf(stderr, "lightguide: Embree error %d: %s\n", int(code), msg ? msg : "");
+}
+
+// One device for the process, with its error callback registered once (Embree tutorial habit).
+RTCDevice shared_device() {
+  static RTCDevice device = [] {
+    RTCDevice d = rtcNewDevice("verbose=0");
+    if (!d) throw std::runtime_error("cannot create the Embree device");
+    rtcSetDeviceErrorFunction(d, embree_error, nullptr);
+    return d;
+  }();
+  return device;
+}
+
+}  // namespace
+
+scene::scene() : device_(shared_device()) {
+  rtc_scene_ = rtcNewScene(device_);
+  // Robust mode: watertight triangle tests, so grazing rays cannot slip through shared edges.
+  rtcSetSceneFlags(rtc_scene_, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(rtc_scene_, RTC_BUILD_QUALITY_HIGH);
+}
+
+scene::~scene() {
+  if (rtc_scene_) rtcReleaseScene(rtc_scene_);
+}
+
+int scene::add_material(std::string name, std::unique_ptr<material> m) {
+  material_names_.push_back(std::move(name));
+  materials_.push_back(std::move(m));
+  return int(materials_.size() - 1);
+}
+
+int scene::find_material(const std::string& name) const {
+  for (size_t i = 0; i < material_names_.size(); ++i)
+    if (material_names_[i] == name) return int(i);
+  return -1;
+}
+
+int scene::add_object(scene_object o) {
+  const std::string where = "object '" + o.id + "'";
+  if (o.mesh.triangles.empty()) throw std::invalid_argument(where + ": mesh has no faces");
+  if (o.role_material.size() != o.mesh.roles.size())
+    throw std::invalid_argument(where + ": one material per surface role is required");
+  for (size_t r = 0; r < o.role_material.size(); ++r) {
+    const int m = o.role_material[r];
+    if (m < 0 || m >= int(materials_.size()))
+      throw std::invalid_argument(where + ": role '" + o.mesh.roles[r] + "' has no material");
+    if (materials_[m]->is_dielectric() && o.medium < 0)
+      throw std::invalid_argument(where + ": dielectric surfaces must bound a closed solid");
+  }
+  for (size_t f = 0; f < o.mesh.triangles.size(); ++f)
+    for (uint32_t v : o.mesh.triangles[f])
+      if (v >= o.mesh.positions.size())
+        throw std::invalid_argument(where + ": face " + std::to_string(f) + " uses vertex " +
+                                    std::to_string(v) + ", which does not exist");
+  for (size_t i = 0; i < o.mesh.positions.size(); ++i)
+    if (!o.mesh.positions[i].allFinite())
+      throw std::invalid_argument(where + ": vertex " + std::to_string(i) + " is not finite");
+
+  int solid = -1;
+  if (o.medium >= 0) {
+    if (!materials_[o.medium]->is_dielectric())
+      throw std::invalid_argument(where + ": the medium inside a solid must be a dielectric");
+    if (auto err = check_closed(o.mesh))
+      throw std::invalid_argument(where + " is used as a solid but " + *err);
+    if (signed_volume(o.mesh) < 0.0) flip_orientation(o.mesh);  // normals point outward
+    const material& mm = *materials_[o.medium];
+    media_.push_back({o.medium, mm.ior(), mm.absorption_per_mm(), o.id});
+    solid = int(media_.size() - 1);
+  }
+  const int index = int(objects_.size());
+  std::vector<int32_t> role_surface(o.mesh.roles.size());
+  for (size_t r = 0; r < o.mesh.roles.size(); ++r) {
+    surfaces_.push_back({o.role_material[r], index, solid, -1, o.id + "/" + o.mesh.roles[r]});
+    role_surface[r] = int32_t(surfaces_.size() - 1);
+  }
+  std::vector<int32_t> face_surface(o.mesh.triangles.size());
+  for (size_t f = 0; f < face_surface.size(); ++f) face_surface[f] = role_surface[o.mesh.face_role[f]];
+  attach(o.mesh, std::move(face_surface));
+  objects_.push_back(std::move(o));
+  return index;
+}
+
+int scene::add_detector(irradiance_plane d) {
+  const int index = int(detectors_.size());
+  surfaces_.push_back({-1, -1, -1, index, d.id});
+  const triangle_mesh rect = make_rectangle(d.center, d.normal, d.up, d.width, d.height);
+  attach(rect, std::vector<int32_t>(rect.triangles.size(), int32_t(surfaces_.size() - 1)));
+  detectors_.push_back(std::move(d));
+  return index;
+}
+
+void scene::add_source(std::unique_ptr<source> s) { sources_.push_back(std::move(s)); }
+
+void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface) {
+  geometry_record rec;
+  rec.face_surface = std::move(face_surface);
+  rec.vertices.reserve(mesh.positions.size());
+  for (const vec3& p : mesh.positions) rec.vertices.push_back(p.cast<float>());
+  rec.triangles = mesh.triangles;
+
+  RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  // Buffers made by Embree itself come padded for its 16-byte vertex loads.
+  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                         RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                         rec.vertices.size()));
+  for (size_t i = 0; i < rec.vertices.size(); ++i)
+    for (int k = 0; k < 3; ++k) vb[3 * i + k] = rec.vertices[i][k];
+  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0,
+                                                            RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                            rec.triangles.size()));
+  for (size_t i = 0; i < rec.triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) ib[3 * i + k] = rec.triangles[i][k];
+  rtcCommitGeometry(g);
+  const unsigned id = rtcAttachGeometry(rtc_scene_, g);
+  rtcReleaseGeometry(g);
+  if (id != geometries_.size()) throw std::logic_error("Embree geometry ids are not sequential");
+  geometries_.push_back(std::move(rec));
+}
+
+void scene::commit() {
+  rtcCommitScene(rtc_scene_);
+  committed_ = true;
+  source_media_.clear();
+  for (const auto& s : sources_) source_media_.push_back(media_at(s->reference_point()));
+}
+
+size_t scene::triangle_count() const {
+  size_t n = 0;
+  for (const auto& g : geometries_) n += g.triangles.size();
+  return n;
+}
+
+double scene::total_flux_lm() const {
+  double f = 0.0;
+  for (const auto& s : sources_) f += s->flux_lm();
+  return f;
+}
+
+bool scene::intersect(const vec3& o, const vec3& d, ray_hit& hit, double tfar) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  rh.ray.org_x = float(o.x());
+  rh.ray.org_y = float(o.y());
+  rh.ray.org_z = float(o.z());
+  rh.ray.dir_x = float(d.x());
+  rh.ray.dir_y = float(d.y());
+  rh.ray.dir_z = float(d.z());
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = tfar < double(FLT_MAX) ? float(tfar) : std::numeric_limits<float>::infinity();
+  rh.ray.mask = ~0u;
+  rh.ray.time = 0.0f;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(rtc_scene_, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+
+  // Rebuild the point from barycentrics in double: it then lies on the triangle's plane to
+  // double precision, so offsetting along the normal reliably leaves the surface.
+  const geometry_record& g = geometries_[rh.hit.geomID];
+  const auto& tri = g.triangles[rh.hit.primID];
+  const vec3 v0 = g.vertices[tri[0]].cast<double>();
+  const vec3 e1 = g.vertices[tri[1]].cast<double>() - v0;
+  const vec3 e2 = g.vertices[tri[2]].cast<double>() - v0;
+  hit.t = rh.ray.tfar;
+  hit.p = v0 + double(rh.hit.u) * e1 + double(rh.hit.v) * e2;
+  hit.ng = e1.cross(e2).normalized();
+  hit.surface = g.face_surface[rh.hit.primID];
+  return true;
+}
+
+vec3 scene::offset_origin(const vec3& p, const vec3& ng, const vec3& side) {
+  // A few float ulps of the largest coordinate: Embree works in float.
+  const double scale = std::max(1.0, p.cwiseAbs().maxCoeff());
+  const double eps = 16.0 * double(FLT_EPSILON) * scale;
+  return p + (side.dot(ng) >= 0.0 ? eps : -eps) * ng;
+}
+
+media_stack scene::media_at(const vec3& p) const {
+  media_stack result;
+  if (media_.empty()) return result;
+  // Parity of boundary crossings along a ray in a direction unlikely to graze any edge.
+  const vec3 dir = vec3(0.5773502691896257, 0.5773502691896258, 0.5773502691896259 + 1e-3).normalized();
+  std::vector<int> crossings(media_.size(), 0);
+  std::vector<double> first(media_.size(), -1.0);
+  vec3 o = p;
+  double travelled = 0.0;
+  ray_hit h;
+  for (int guard = 0; guard < 100000 && intersect(o, dir, h); ++guard) {
+    travelled += h.t;
+    const int s = surfaces_[h.surface].solid;
+    if (s >= 0) {
+      if (crossings[s]++ == 0) first[s] = travelled;
+    }
+    o = offset_origin(h.p, h.ng, dir);
+  }
+  std::vector<int> inside;
+  for (size_t m = 0; m < media_.size(); ++m)
+    if (crossings[m] % 2 == 1) inside.push_back(int(m));
+  // The solid whose boundary comes first along the ray is the innermost: it goes on top.
+  std::sort(inside.begin(), inside.end(), [&](int a, int b) { return first[a] > first[b]; });
+  for (int m : inside) result.push(m);
+  return result;
+}
+
+}  // namespace lg

@@ -1,0 +1,132 @@
+// The scene on Embree: objects (tagged triangle meshes), materials, media, detectors and
+// sources. Every triangle maps to a surface record (object, role, material, detector), which
+// is all the tracer needs at a hit.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/detector.h"
+#include "core/material.h"
+#include "core/mesh.h"
+#include "core/source.h"
+
+namespace lg {
+
+struct scene_object {
+  std::string id;
+  triangle_mesh mesh;
+  std::vector<int> role_material;  // material index per mesh role
+  int medium = -1;                 // material index of the medium inside (closed solids), or -1
+};
+
+// What the tracer looks up per triangle.
+struct surface {
+  int material = -1;  // surface interaction (for detectors: -1)
+  int object = -1;    // owning object, or -1 for detectors
+  int solid = -1;     // medium index if this face bounds a solid (then normals point outward)
+  int detector = -1;  // irradiance detector index, or -1
+  std::string name;   // "object/role" or "detector id", for messages and the ledger
+};
+
+struct medium {
+  int material;  // the dielectric that fills it
+  double ior;
+  double absorption_per_mm;
+  std::string name;  // owning object id
+};
+
+struct ray_hit {
+  double t;
+  vec3 p;        // hit point reconstructed on the triangle (double precision)
+  vec3 ng;       // unit geometric normal as the mesh is wound (outward for solids)
+  int surface;
+};
+
+inline constexpr int max_media_depth = 8;
+
+// Media a photon is inside, innermost last. Fixed size: no allocation in the hot loop.
+struct media_stack {
+  int ids[max_media_depth];
+  int size = 0;
+  int top() const { return size ? ids[size - 1] : -1; }
+  bool contains(int m) const {
+    for (int i = 0; i < size; ++i)
+      if (ids[i] == m) return true;
+    return false;
+  }
+  void push(int m) {
+    if (size < max_media_depth && !contains(m)) ids[size++] = m;
+  }
+  void remove(int m) {
+    int j = 0;
+    for (int i = 0; i < size; ++i)
+      if (ids[i] != m) ids[j++] = ids[i];
+    size = j;
+  }
+};
+
+class scene {
+ public:
+  scene();
+  ~scene();
+  scene(const scene&) = delete;
+  scene& operator=(const scene&) = delete;
+
+  int add_material(std::string name, std::unique_ptr<material> m);
+  int find_material(const std::string& name) const;  // -1 if absent
+  // Objects whose medium is set must be closed; the scene orients them outward. Throws
+  // std::invalid_argument naming the object and face when the mesh is unusable.
+  int add_object(scene_object o);
+  int add_detector(irradiance_plane d);
+  void add_source(std::unique_ptr<source> s);
+  // Builds the Embree BVH and resolves which media each source starts in.
+  void commit();
+
+  // Nearest hit along o + t d, t in (0, tfar). Returns false on a miss.
+  bool intersect(const vec3& o, const vec3& d, ray_hit& hit,
+                 double tfar = std::numeric_limits<double>::infinity()) const;
+  // Origin for a new ray leaving point p on the side of normal n that `side` points to.
+  static vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& side);
+
+  const std::vector<std::unique_ptr<material>>& materials() const { return materials_; }
+  const std::vector<std::string>& material_names() const { return material_names_; }
+  const std::vector<scene_object>& objects() const { return objects_; }
+  const std::vector<surface>& surfaces() const { return surfaces_; }
+  const std::vector<medium>& media() const { return media_; }
+  const std::vector<irradiance_plane>& detectors() const { return detectors_; }
+  const std::vector<std::unique_ptr<source>>& sources() const { return sources_; }
+  const media_stack& source_media(size_t i) const { return source_media_[i]; }
+  size_t triangle_count() const;
+  double total_flux_lm() const;
+  RTCScene embree_scene() const { return rtc_scene_; }
+  // Media enclosing point p (ray-cast parity per solid), innermost last.
+  media_stack media_at(const vec3& p) const;
+
+ private:
+  struct geometry_record {
+    std::vector<int32_t> face_surface;  // surface index per triangle
+    std::vector<vec3f> vertices;        // what Embree sees
+    std::vector<std::array<uint32_t, 3>> triangles;
+  };
+  void attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface);
+
+  RTCDevice device_ = nullptr;
+  RTCScene rtc_scene_ = nullptr;
+  bool committed_ = false;
+  std::vector<std::unique_ptr<material>> materials_;
+  std::vector<std::string> material_names_;
+  std::vector<scene_object> objects_;
+  std::vector<surface> surfaces_;
+  std::vector<medium> media_;
+  std::vector<irradiance_plane> detectors_;
+  std::vector<std::unique_ptr<source>> sources_;
+  std::vector<media_stack> source_media_;
+  std::vector<geometry_record> geometries_;  // indexed by Embree geomID
+};
+
+}  // namespace lg

@@ -1,0 +1,70 @@
+// Lambertian area sources: a disc or a rectangle emitting from its front side (the side its
+// normal points to) with radiance independent of direction, i.e. exitance M = flux / area.
+//   lambertian_disc:  center vec3 mm, normal vec3, radius mm
+//   lambertian_rect:  center vec3 mm, normal vec3, up vec3, size [w, h] mm
+#include <cstdio>
+
+#include "core/sampling.h"
+#include "core/source.h"
+
+namespace lg {
+namespace {
+
+class lambertian_disc final : public source {
+ public:
+  lambertian_disc(double flux, const vec3& c, const vec3& n, double r)
+      : source(flux), c_(c), f_(n.normalized()), r_(r) {}
+  emission sample(pcg32& rng) const override {
+    const double u1 = rng.uniform(), u2 = rng.uniform();
+    const Eigen::Vector2d d = sample_uniform_disc(u1, u2) * r_;
+    const double u3 = rng.uniform(), u4 = rng.uniform();
+    return {c_ + f_.s * d.x() + f_.t * d.y(), f_.to_world(sample_cosine_hemisphere(u3, u4)).normalized()};
+  }
+  vec3 reference_point() const override { return c_; }
+  std::string to_string() const override {
+    char b[160];
+    std::snprintf(b, sizeof b, "lambertian_disc[%g lm, r=%g mm at (%g, %g, %g)]", flux_lm(), r_,
+                  c_.x(), c_.y(), c_.z());
+    return b;
+  }
+
+ private:
+  vec3 c_;
+  frame f_;
+  double r_;
+};
+
+class lambertian_rect final : public source {
+ public:
+  lambertian_rect(double flux, const vec3& c, const vec3& n, const vec3& up, double w, double h)
+      : source(flux), c_(c), f_(n.normalized(), up), w_(w), h_(h) {}
+  emission sample(pcg32& rng) const override {
+    const double x = (rng.uniform() - 0.5) * w_, y = (rng.uniform() - 0.5) * h_;
+    const double u3 = rng.uniform(), u4 = rng.uniform();
+    return {c_ + f_.s * x + f_.t * y, f_.to_world(sample_cosine_hemisphere(u3, u4)).normalized()};
+  }
+  vec3 reference_point() const override { return c_; }
+  std::string to_string() const override {
+    char b[160];
+    std::snprintf(b, sizeof b, "lambertian_rect[%g lm, %g x %g mm at (%g, %g, %g)]", flux_lm(), w_,
+                  h_, c_.x(), c_.y(), c_.z());
+    return b;
+  }
+
+ private:
+  vec3 c_;
+  frame f_;
+  double w_, h_;
+};
+
+}  // namespace
+
+std::unique_ptr<source> make_lambertian_disc(double flux, const vec3& c, const vec3& n, double r) {
+  return std::make_unique<lambertian_disc>(flux, c, n, r);
+}
+std::unique_ptr<source> make_lambertian_rect(double flux, const vec3& c, const vec3& n,
+                                             const vec3& up, double w, double h) {
+  return std::make_unique<lambertian_rect>(flux, c, n, up, w, h);
+}
+
+}  // namespace lg
