@@ -1,0 +1,96 @@
+// spec_node: a view of one JSON value in a design spec that knows its file and JSON pointer,
+// records which keys were asked for (so leftovers are reported as unknown keys, pbrt's
+// ReportUnused habit) and builds the fully resolved spec (defaults filled in) as it is read.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include "core/math.h"
+
+namespace lg {
+
+using json = nlohmann::json;
+
+// An error in a design spec. what() reads "FILE: /json/pointer: message".
+class spec_error : public std::runtime_error {
+ public:
+  spec_error(const std::string& file, const std::string& pointer, const std::string& message)
+      : std::runtime_error(file + ": " + (pointer.empty() ? std::string("/") : pointer) + ": " +
+                           message) {}
+  explicit spec_error(const std::string& full) : std::runtime_error(full) {}
+};
+
+struct spec_context {
+  std::string file;                                        // as shown in messages
+  std::string base_dir;                                    // for relative paths in the spec
+  json root;                                               // the parsed spec
+  json resolved = json::object();                          // what was used, defaults included
+  std::unordered_map<std::string, std::set<std::string>> known;  // pointer -> keys asked for
+};
+
+// Parses JSON text; syntax errors become spec_errors with line, column and a caret.
+json parse_spec_text(const std::string& text, const std::string& file);
+
+class spec_node {
+ public:
+  spec_node(std::shared_ptr<spec_context> ctx, const json* value, json::json_pointer ptr)
+      : ctx_(std::move(ctx)), value_(value), ptr_(std::move(ptr)) {}
+
+  const json& value() const { return *value_; }
+  std::string pointer() const { return ptr_.to_string(); }
+  const spec_context& context() const { return *ctx_; }
+  [[noreturn]] void fail(const std::string& message) const;
+  [[noreturn]] void fail_key(const std::string& key, const std::string& message) const;
+
+  bool is_object() const { return value_->is_object(); }
+  bool is_string() const { return value_->is_string(); }
+  bool is_array() const { return value_->is_array(); }
+  void require_object() const;
+
+  // Object members. has() marks the key as known even when absent.
+  bool has(const std::string& key) const;
+  spec_node child(const std::string& key) const;  // required member
+  size_t size() const { return value_->size(); }
+  spec_node element(size_t i) const;  // array element
+  std::vector<std::string> member_names() const;
+
+  // Typed readers; each checks type, finiteness and range and records the value used.
+  double number(const std::string& key) const;
+  double number(const std::string& key, double fallback) const;
+  double number_in(const std::string& key, std::optional<double> fallback, double lo, double hi,
+                   bool lo_open = false, bool hi_open = false) const;
+  int64_t integer_in(const std::string& key, std::optional<int64_t> fallback, int64_t lo,
+                     int64_t hi) const;
+  bool boolean(const std::string& key, std::optional<bool> fallback = std::nullopt) const;
+  std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt) const;
+  vec3 vector3(const std::string& key, std::optional<vec3> fallback = std::nullopt) const;
+  vec3 direction(const std::string& key, std::optional<vec3> fallback = std::nullopt) const;  // unit
+  std::array<double, 2> pair_positive(const std::string& key) const;
+  std::array<int64_t, 2> int_pair_in(const std::string& key, int64_t lo, int64_t hi) const;
+
+  // Records a resolved value for this node's member (used for computed or inline entries).
+  void record(const std::string& key, const json& v) const;
+
+ private:
+  json::json_pointer member_ptr(const std::string& key) const { return ptr_ / key; }
+  const json& member(const std::string& key) const;  // required, fails if absent
+
+  std::shared_ptr<spec_context> ctx_;
+  const json* value_;
+  json::json_pointer ptr_;
+};
+
+// Unknown keys anywhere in the spec: throws naming the first, with the keys that object takes.
+void report_unknown_keys(const spec_context& ctx);
+
+// Human name of a JSON value's type, for messages.
+std::string json_type_name(const json& v);
+
+}  // namespace lg

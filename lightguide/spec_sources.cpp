@@ -1,0 +1,67 @@
+// Sources in a spec: "sources": [{"type": ..., "flux_lm": ..., ...}].
+//   type             keys (type, default, unit)
+//   point            flux_lm (> 0, lm); position (vec3, mm). Isotropic.
+//   lambertian_disc  flux_lm; center (vec3, mm); normal (vec3); radius (mm, > 0)
+//   lambertian_rect  flux_lm; center; normal; up (vec3, [0,1,0]); size ([w, h], mm)
+//   collimated_disc  flux_lm; center; direction (vec3); radius (mm, > 0);
+//                    divergence_deg (deg, 0, [0, 90]): half-angle, uniform in solid angle
+// Lambertian sources emit from their front side only (the side the normal points to).
+#include <functional>
+
+#include "lightguide/spec_build.h"
+
+namespace lg {
+namespace {
+
+using source_factory = std::function<std::unique_ptr<source>(const spec_node&, double flux)>;
+
+const std::vector<std::pair<std::string, source_factory>>& source_factories() {
+  static const std::vector<std::pair<std::string, source_factory>> table = {
+      {"point",
+       [](const spec_node& n, double flux) { return make_point_source(flux, n.vector3("position")); }},
+      {"lambertian_disc",
+       [](const spec_node& n, double flux) {
+         const vec3 c = n.vector3("center");
+         const vec3 normal = n.direction("normal");
+         const double r = n.number_in("radius", std::nullopt, 0.0, 1e9, true);
+         return make_lambertian_disc(flux, c, normal, r);
+       }},
+      {"lambertian_rect",
+       [](const spec_node& n, double flux) {
+         const vec3 c = n.vector3("center");
+         const vec3 normal = n.direction("normal");
+         const vec3 up = n.direction("up", vec3::UnitY());
+         if (std::abs(up.dot(normal)) > 1.0 - 1e-9) n.fail_key("up", "must not be parallel to normal");
+         const auto size = n.pair_positive("size");
+         return make_lambertian_rect(flux, c, normal, up, size[0], size[1]);
+       }},
+      {"collimated_disc",
+       [](const spec_node& n, double flux) {
+         const vec3 c = n.vector3("center");
+         const vec3 d = n.direction("direction");
+         const double r = n.number_in("radius", std::nullopt, 0.0, 1e9, true);
+         const double div = n.number_in("divergence_deg", 0.0, 0.0, 90.0);
+         return make_collimated_disc(flux, c, d, r, div);
+       }},
+  };
+  return table;
+}
+
+}  // namespace
+
+void read_source_entry(const spec_node& entry, build_state& st) {
+  entry.require_object();
+  const std::string type = entry.string("type");
+  const double flux = entry.number_in("flux_lm", std::nullopt, 0.0, 1e12, true);
+  std::string valid;
+  for (const auto& [name, make] : source_factories()) {
+    if (name == type) {
+      st.scn.add_source(make(entry, flux));
+      return;
+    }
+    valid += (valid.empty() ? "" : ", ") + name;
+  }
+  entry.fail_key("type", "unknown source type '" + type + "' (valid: " + valid + ")");
+}
+
+}  // namespace lg
