@@ -27,6 +27,9 @@ find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Everywhere, not per target: it changes nlohmann::json's ABI namespace, and structs holding a
+# json must have one layout in every translation unit. Errors then carry JSON pointers.
+add_compile_definitions(JSON_DIAGNOSTICS=1)
 
 add_subdirectory(core)
 add_subdirectory(lightguide)

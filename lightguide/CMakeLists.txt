@@ -8,7 +8,6 @@ add_library(lightguide_spec
   spec_sources.cpp
 )
 target_include_directories(lightguide_spec PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(lightguide_spec PUBLIC JSON_DIAGNOSTICS=1)
 # GCC 12 reports false -Warray-bounds positives inside nlohmann::json and std::map.
 target_compile_options(lightguide_spec PRIVATE -Wno-array-bounds)
 target_link_libraries(lightguide_spec PUBLIC lightguide_core nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL)

@@ -1,0 +1,60 @@
+#include "analysis/detector_stats.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lg {
+
+estimate batch_estimate(const std::vector<uint64_t>& counts, const std::vector<uint64_t>& photons,
+                        double total_flux, double scale) {
+  uint64_t n_total = 0, c_total = 0;
+  std::vector<double> x;
+  for (size_t b = 0; b < counts.size(); ++b) {
+    n_total += photons[b];
+    c_total += counts[b];
+    if (photons[b] > 0) x.push_back(double(counts[b]) * total_flux / double(photons[b]) * scale);
+  }
+  estimate e;
+  if (n_total == 0) return e;
+  e.value = double(c_total) * total_flux / double(n_total) * scale;
+  if (x.size() >= 2) {
+    double mean = 0.0;
+    for (double v : x) mean += v;
+    mean /= double(x.size());
+    double ss = 0.0;
+    for (double v : x) ss += (v - mean) * (v - mean);
+    e.stderr_ = std::sqrt(ss / (double(x.size()) * double(x.size() - 1)));
+  }
+  return e;
+}
+
+detector_stats reduce_detector(const irradiance_plane& d, const detector_counts& c,
+                               const trace_result& r, double total_flux_lm) {
+  detector_stats s;
+  s.id = d.id;
+  const int B = c.batches;
+  std::vector<uint64_t> per_batch(B, 0);
+  for (int b = 0; b < B; ++b)
+    for (int k = 0; k < c.cells; ++k) per_batch[b] += c.counts[size_t(b) * c.cells + k];
+  s.flux_lm = batch_estimate(per_batch, r.batch_photons, total_flux_lm, 1.0);
+  s.efficiency = {s.flux_lm.value / total_flux_lm, s.flux_lm.stderr_ / total_flux_lm};
+
+  const double lux_per_lm = 1e6 / d.cell_area_mm2();  // lm per mm^2 -> lm per m^2
+  s.cell_lux.resize(c.cells);
+  std::vector<uint64_t> cell_batches(B);
+  double sum = 0.0;
+  s.min_lux = HUGE_VAL;
+  s.max_lux = -HUGE_VAL;
+  for (int k = 0; k < c.cells; ++k) {
+    for (int b = 0; b < B; ++b) cell_batches[b] = c.counts[size_t(b) * c.cells + k];
+    s.cell_lux[k] = batch_estimate(cell_batches, r.batch_photons, total_flux_lm, lux_per_lm);
+    sum += s.cell_lux[k].value;
+    s.min_lux = std::min(s.min_lux, s.cell_lux[k].value);
+    s.max_lux = std::max(s.max_lux, s.cell_lux[k].value);
+  }
+  s.mean_lux = c.cells ? sum / c.cells : 0.0;
+  if (!c.cells) s.min_lux = s.max_lux = 0.0;
+  return s;
+}
+
+}  // namespace lg

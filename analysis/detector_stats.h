@@ -1,0 +1,36 @@
+// Reductions of detector tallies into the numbers designers read: flux, efficiency, cell
+// illuminance, each with a standard error from independent batches.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/detector.h"
+#include "core/photon_tracer.h"
+
+namespace lg {
+
+// A value with its Monte Carlo standard error.
+struct estimate {
+  double value = 0.0;
+  double stderr_ = 0.0;
+};
+
+// Mean and standard error of a quantity from per-batch counts, where batch b traced n_b
+// photons of flux w_b = total_flux / n_b each: x_b = count_b * w_b * scale.
+estimate batch_estimate(const std::vector<uint64_t>& batch_counts,
+                        const std::vector<uint64_t>& batch_photons, double total_flux,
+                        double scale);
+
+struct detector_stats {
+  std::string id;
+  estimate flux_lm;
+  estimate efficiency;  // flux / emitted flux
+  double mean_lux = 0.0, min_lux = 0.0, max_lux = 0.0;
+  std::vector<estimate> cell_lux;  // row-major, row iy = 0 at the detector's -y edge
+};
+
+detector_stats reduce_detector(const irradiance_plane& d, const detector_counts& c,
+                               const trace_result& r, double total_flux_lm);
+
+}  // namespace lg

@@ -1,0 +1,126 @@
+// The lightguide command: a JSON design spec in, a results directory out.
+//   lightguide run SPEC -o DIR [--photons N] [--seed S] [--threads T] [--quiet]
+//   lightguide validate SPEC
+// Exit codes: 0 success, 1 runtime failure, 2 bad spec or bad arguments.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "analysis/results.h"
+#include "cli/progress_bar.h"
+#include "lightguide/design.h"
+
+namespace {
+
+constexpr int exit_spec_error = 2;
+
+void print_table(const lg::run_record& r, const lg::run_report& rep, const std::string& dir) {
+  const auto& L = rep.summary["ledger"];
+  std::printf("%s: %llu photons in %.2f s (%s)\n", r.spec_name.c_str(),
+              (unsigned long long)r.result.ledger.emitted, r.result.seconds,
+              r.result.complete ? "complete" : "INCOMPLETE");
+  std::printf("  emitted %.6g lm = detected %.6g + absorbed %.6g + escaped %.6g + terminated %.6g\n",
+              L["emitted_lm"].get<double>(), L["detected_lm"].get<double>(),
+              L["absorbed_lm"].get<double>(), L["escaped_lm"].get<double>(),
+              L["terminated_lm"].get<double>());
+  if (!rep.detectors.empty()) {
+    std::printf("  %-20s %12s %16s %12s %12s %12s\n", "detector", "flux_lm", "efficiency",
+                "mean_lux", "min_lux", "max_lux");
+    for (const auto& d : rep.detectors)
+      std::printf("  %-20s %12.5g %9.5f±%.5f %12.5g %12.5g %12.5g\n", d.id.c_str(), d.flux_lm.value,
+                  d.efficiency.value, d.efficiency.stderr_, d.mean_lux, d.min_lux, d.max_lux);
+  }
+  std::printf("results in %s\n", dir.c_str());
+}
+
+int run_command(const std::string& spec, const std::string& out, std::optional<uint64_t> photons,
+                std::optional<uint64_t> seed, std::optional<int> threads, bool quiet) {
+  lg::design d = lg::load_design(spec);  // spec errors surface before anything is written
+  if (photons) {
+    if (*photons < uint64_t(d.solver.batches)) throw lg::spec_error(spec + ": --photons must be at least the batch count");
+    d.solver.photons = *photons;
+  }
+  if (seed) d.solver.seed = *seed;
+  if (threads) d.solver.threads = *threads;
+
+  lg::trace_settings ts;
+  ts.photons = d.solver.photons;
+  ts.seed = d.solver.seed;
+  ts.threads = d.solver.threads;
+  ts.max_bounces = d.solver.max_bounces;
+  ts.batches = d.solver.batches;
+  lg::progress_bar bar(!quiet);
+  ts.progress = [&](uint64_t done, uint64_t total) { bar.update(done, total); };
+
+  lg::run_record rec;
+  rec.spec_name = d.name;
+  rec.spec_file = spec;
+  rec.resolved_spec = d.resolved;
+  rec.resolved_spec["solver"]["photons"] = d.solver.photons;
+  rec.resolved_spec["solver"]["seed"] = d.solver.seed;
+  rec.resolved_spec["solver"]["threads"] = d.solver.threads;
+  rec.material_names = d.scn->material_names();
+  for (const auto& m : d.scn->media()) rec.medium_names.push_back(m.name);
+  rec.detectors = d.scn->detectors();
+  rec.emitted_lm = d.scn->total_flux_lm();
+  rec.seed = d.solver.seed;
+  rec.threads = d.solver.threads;
+  rec.result = lg::trace_photons(*d.scn, ts);
+  bar.finish();
+
+  const lg::run_report rep = lg::reduce_run(rec);
+  lg::write_results(out, rec, rep);
+  if (!quiet) print_table(rec, rep, out);
+  else std::printf("results in %s\n", out.c_str());
+  return 0;
+}
+
+int validate_command(const std::string& spec) {
+  const lg::design d = lg::load_design(spec);
+  std::printf("%s: valid (%zu materials, %zu objects, %zu triangles, %zu sources, %zu detectors)\n",
+              spec.c_str(), d.scn->materials().size(), d.scn->objects().size(),
+              d.scn->triangle_count(), d.scn->sources().size(), d.scn->detectors().size());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"lightguide: light-guide optical design and analysis"};
+  app.require_subcommand(1);
+
+  std::string spec, out;
+  std::optional<uint64_t> photons, seed;
+  std::optional<int> threads;
+  bool quiet = false;
+  auto* run = app.add_subcommand("run", "trace a design spec and write results");
+  run->add_option("spec", spec, "design spec (JSON)")->required();
+  run->add_option("-o,--output", out, "results directory")->required();
+  run->add_option("--photons", photons, "photon count (overrides solver.photons)")
+      ->check(CLI::Range(uint64_t(1), uint64_t(1'000'000'000'000)));
+  run->add_option("--seed", seed, "random seed (overrides solver.seed)");
+  run->add_option("--threads", threads, "worker threads, 0 = all cores")->check(CLI::Range(0, 1024));
+  run->add_flag("-q,--quiet", quiet, "no progress bar or table");
+
+  auto* validate = app.add_subcommand("validate", "check a design spec without running it");
+  validate->add_option("spec", spec, "design spec (JSON)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : exit_spec_error;
+  }
+
+  try {
+    if (*run) return run_command(spec, out, photons, seed, threads, quiet);
+    return validate_command(spec);
+  } catch (const lg::spec_error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return exit_spec_error;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

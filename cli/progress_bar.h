@@ -1,0 +1,21 @@
+// A one-line progress bar on stderr, shown only on a terminal and only for runs over a second.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+
+namespace lg {
+
+class progress_bar {
+ public:
+  explicit progress_bar(bool enabled);
+  void update(uint64_t done, uint64_t total);
+  void finish();
+
+ private:
+  bool enabled_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace lg
