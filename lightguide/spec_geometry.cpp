@@ -13,6 +13,7 @@
 //   rectangle  center (vec3, mm); normal (vec3); up (vec3, [0,1,0]); size ([w, h], mm)
 //   disc       center (vec3, mm); normal (vec3); radius (mm, > 0); segments (int, 64)
 //   mesh       file (string, relative to the spec); scale (number, 1)
+#include <cmath>
 #include <filesystem>
 #include <functional>
 
@@ -44,8 +45,8 @@ const std::vector<std::pair<std::string, shape_factory>>& shape_factories() {
        [](const spec_node& n) {
          const vec3 base = n.vector3("base");
          const vec3 axis = n.direction("axis");
-         const double r = n.number_in("radius", std::nullopt, 0.0, 1e9, true);
-         const double len = n.number_in("length", std::nullopt, 0.0, 1e9, true);
+         const double r = n.number_in("radius", std::nullopt, 0.0, HUGE_VAL, true);
+         const double len = n.number_in("length", std::nullopt, 0.0, HUGE_VAL, true);
          const int seg = int(n.integer_in("segments", 64, 3, 100000));
          return make_cylinder(base, axis, r, len, seg);
        }},
@@ -61,14 +62,14 @@ const std::vector<std::pair<std::string, shape_factory>>& shape_factories() {
        [](const spec_node& n) {
          const vec3 c = n.vector3("center");
          const vec3 normal = n.direction("normal");
-         const double r = n.number_in("radius", std::nullopt, 0.0, 1e9, true);
+         const double r = n.number_in("radius", std::nullopt, 0.0, HUGE_VAL, true);
          const int seg = int(n.integer_in("segments", 64, 3, 100000));
          return make_disc(c, normal, r, seg);
        }},
       {"mesh",
        [](const spec_node& n) {
          const std::string file = n.string("file");
-         const double scale = n.number_in("scale", 1.0, 0.0, 1e9, true);
+         const double scale = n.number_in("scale", 1.0, 0.0, HUGE_VAL, true);
          std::filesystem::path p(file);
          if (p.is_relative()) p = std::filesystem::path(n.context().base_dir) / p;
          triangle_mesh m;

@@ -8,6 +8,7 @@
 //   lambertian  reflectance (number, required, [0,1])
 //
 // {"type": "dielectric", "ior": 1.49, "absorption_per_mm": 3.5e-5}
+#include <cmath>
 #include <functional>
 #include <utility>
 #include <vector>
@@ -31,7 +32,7 @@ const std::vector<std::pair<std::string, material_factory>>& material_factories(
       {"dielectric",
        [](const spec_node& n) {
          const double ior = n.number_in("ior", std::nullopt, 1.0, 5.0);
-         const double a = n.number_in("absorption_per_mm", 0.0, 0.0, 1e6);
+         const double a = n.number_in("absorption_per_mm", 0.0, 0.0, HUGE_VAL);
          return make_dielectric(ior, a);
        }},
       {"absorber", [](const spec_node&) { return make_absorber(); }},

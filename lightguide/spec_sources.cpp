@@ -6,6 +6,7 @@
 //   collimated_disc  flux_lm; center; direction (vec3); radius (mm, > 0);
 //                    divergence_deg (deg, 0, [0, 90]): half-angle, uniform in solid angle
 // Lambertian sources emit from their front side only (the side the normal points to).
+#include <cmath>
 #include <functional>
 
 #include "lightguide/spec_build.h"
@@ -23,7 +24,7 @@ const std::vector<std::pair<std::string, source_factory>>& source_factories() {
        [](const spec_node& n, double flux) {
          const vec3 c = n.vector3("center");
          const vec3 normal = n.direction("normal");
-         const double r = n.number_in("radius", std::nullopt, 0.0, 1e9, true);
+         const double r = n.number_in("radius", std::nullopt, 0.0, HUGE_VAL, true);
          return make_lambertian_disc(flux, c, normal, r);
        }},
       {"lambertian_rect",
@@ -39,7 +40,7 @@ const std::vector<std::pair<std::string, source_factory>>& source_factories() {
        [](const spec_node& n, double flux) {
          const vec3 c = n.vector3("center");
          const vec3 d = n.direction("direction");
-         const double r = n.number_in("radius", std::nullopt, 0.0, 1e9, true);
+         const double r = n.number_in("radius", std::nullopt, 0.0, HUGE_VAL, true);
          const double div = n.number_in("divergence_deg", 0.0, 0.0, 90.0);
          return make_collimated_disc(flux, c, d, r, div);
        }},
@@ -52,7 +53,7 @@ const std::vector<std::pair<std::string, source_factory>>& source_factories() {
 void read_source_entry(const spec_node& entry, build_state& st) {
   entry.require_object();
   const std::string type = entry.string("type");
-  const double flux = entry.number_in("flux_lm", std::nullopt, 0.0, 1e12, true);
+  const double flux = entry.number_in("flux_lm", std::nullopt, 0.0, HUGE_VAL, true);
   std::string valid;
   for (const auto& [name, make] : source_factories()) {
     if (name == type) {

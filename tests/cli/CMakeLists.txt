@@ -1,0 +1,9 @@
+include(GoogleTest)
+add_executable(cli_tests cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(cli_tests PRIVATE
+  LIGHTGUIDE_EXE="$<TARGET_FILE:lightguide>"
+  LIGHTGUIDE_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+target_compile_options(cli_tests PRIVATE -Wno-array-bounds)
+add_dependencies(cli_tests lightguide)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,161 @@
+// The lightguide command end to end: every bundled example runs, results are complete and
+// consistent, bad specs exit 2 and write nothing, and thread count does not change results.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct command_result {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+command_result run(const std::string& args) {
+  const std::string cmd = std::string(LIGHTGUIDE_EXE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("lightguide_cli_test_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<fs::path> examples() {
+  std::vector<fs::path> v;
+  for (const auto& e : fs::directory_iterator(LIGHTGUIDE_EXAMPLES))
+    if (e.path().extension() == ".json") v.push_back(e.path());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+class example_run : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(example_run, runs_with_closed_ledger_and_complete_outputs) {
+  const fs::path spec = GetParam();
+  const fs::path out = fresh_dir(spec.stem().string());
+  const auto r = run("run " + spec.string() + " -o " + out.string() + " --photons 40000 --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json s = read_json(out / "summary.json");
+  EXPECT_TRUE(s["complete"].get<bool>());
+  const json& L = s["ledger"];
+  EXPECT_TRUE(L["closes"].get<bool>());
+  const double emitted = L["emitted_lm"];
+  const double sum = L["detected_lm"].get<double>() + L["absorbed_lm"].get<double>() +
+                     L["escaped_lm"].get<double>() + L["terminated_lm"].get<double>();
+  EXPECT_NEAR(sum, emitted, 1e-9 * emitted);
+  ASSERT_FALSE(s["detectors"].empty());
+  for (const auto& [id, d] : s["detectors"].items()) {
+    EXPECT_TRUE(fs::exists(out / (id + ".csv"))) << id;
+    EXPECT_TRUE(fs::exists(out / (id + ".exr"))) << id;
+    EXPECT_GE(d["efficiency"].get<double>(), 0.0);
+    EXPECT_LE(d["min_lux"].get<double>(), d["mean_lux"].get<double>());
+    EXPECT_LE(d["mean_lux"].get<double>(), d["max_lux"].get<double>());
+    // The CSV has one row per cell and its mean matches the summary.
+    std::istringstream csv(read_text(out / (id + ".csv")));
+    std::string line;
+    int rows = 0;
+    double total = 0.0;
+    bool header = false;
+    while (std::getline(csv, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (!header) {
+        EXPECT_EQ(line, "x_mm,y_mm,illuminance_lux,stderr_lux");
+        header = true;
+        continue;
+      }
+      double x, y, e, se;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &x, &y, &e, &se), 4) << line;
+      EXPECT_GE(se, 0.0);
+      total += e;
+      ++rows;
+    }
+    const int cells = d["cells"][0].get<int>() * d["cells"][1].get<int>();
+    EXPECT_EQ(rows, cells);
+    EXPECT_NEAR(total / rows, d["mean_lux"].get<double>(), 1e-6 * (1.0 + d["mean_lux"].get<double>()));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(examples, example_run, ::testing::ValuesIn(examples()),
+                         [](const auto& info) {
+                           std::string n = info.param.stem().string();
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+TEST(cli, one_and_two_threads_give_identical_results) {
+  const fs::path spec = fs::path(LIGHTGUIDE_EXAMPLES) / "pmma_rod_led.json";
+  const fs::path a = fresh_dir("t1"), b = fresh_dir("t2");
+  ASSERT_EQ(run("run " + spec.string() + " -o " + a.string() + " --photons 30000 --threads 1 -q").code, 0);
+  ASSERT_EQ(run("run " + spec.string() + " -o " + b.string() + " --photons 30000 --threads 2 -q").code, 0);
+  json sa = read_json(a / "summary.json"), sb = read_json(b / "summary.json");
+  sa["resolved_spec"]["solver"].erase("threads");
+  sb["resolved_spec"]["solver"].erase("threads");
+  EXPECT_EQ(sa.dump(), sb.dump());
+  EXPECT_EQ(read_text(a / "exit.csv"), read_text(b / "exit.csv"));
+}
+
+TEST(cli, bad_spec_exits_2_names_pointer_and_writes_nothing) {
+  const fs::path dir = fresh_dir("bad");
+  fs::create_directories(dir);
+  json j = read_json(fs::path(LIGHTGUIDE_EXAMPLES) / "point_over_plane.json");
+  j["detectors"][0]["cells"] = {20, -1};
+  std::ofstream(dir / "spec.json") << j.dump(2);
+  const fs::path out = dir / "results";
+  const auto r = run("run " + (dir / "spec.json").string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("spec.json: /detectors/0/cells/1: must be in [1, 4096], got -1"),
+            std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+
+  // Earlier results in the directory stay untouched by a failed run.
+  fs::create_directories(out);
+  std::ofstream(out / "summary.json") << "previous";
+  EXPECT_EQ(run("run " + (dir / "spec.json").string() + " -o " + out.string()).code, 2);
+  EXPECT_EQ(read_text(out / "summary.json"), "previous");
+
+  std::ofstream(dir / "broken.json") << "{\n \"name\": \"x\"\n \"sources\": []\n}";
+  const auto m = run("validate " + (dir / "broken.json").string());
+  EXPECT_EQ(m.code, 2);
+  EXPECT_NE(m.out.find("broken.json:3:"), std::string::npos) << m.out;
+  EXPECT_EQ(run("validate " + (dir / "nonexistent.json").string()).code, 2);
+}
+
+TEST(cli, validate_accepts_examples_and_usage_errors_exit_2) {
+  for (const auto& e : examples()) {
+    const auto r = run("validate " + e.string());
+    EXPECT_EQ(r.code, 0) << e << r.out;
+    EXPECT_NE(r.out.find("valid"), std::string::npos);
+  }
+  EXPECT_EQ(run("run").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+}
+
+}  // namespace

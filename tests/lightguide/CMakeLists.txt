@@ -1,0 +1,7 @@
+include(GoogleTest)
+add_executable(lightguide_tests
+  spec_test.cpp
+)
+target_link_libraries(lightguide_tests PRIVATE lightguide_spec GTest::gtest_main)
+target_compile_options(lightguide_tests PRIVATE -Wno-array-bounds)
+gtest_discover_tests(lightguide_tests DISCOVERY_TIMEOUT 60)

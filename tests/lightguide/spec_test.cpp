@@ -1,0 +1,194 @@
+// Spec loading: every error names the file and the JSON pointer, valid specs build the scene.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "lightguide/design.h"
+
+namespace lg {
+namespace {
+
+const char* valid_spec = R"({
+  "name": "t",
+  "materials": {"silver": {"type": "mirror", "reflectance": 0.95},
+                "pmma": {"type": "dielectric", "ior": 1.49}},
+  "geometry": [
+    {"id": "rod", "type": "box", "material": "pmma", "center": [0,0,50], "size": [10,10,100]},
+    {"id": "wall", "type": "rectangle", "material": "silver", "center": [0,20,50],
+     "normal": [0,-1,0], "up": [0,0,1], "size": [10, 100]}
+  ],
+  "sources": [{"type": "point", "flux_lm": 10, "position": [0,0,-5]}],
+  "detectors": [{"id": "exit", "type": "irradiance_plane", "center": [0,0,101],
+                 "normal": [0,0,-1], "size": [20,20], "cells": [4,4]}],
+  "solver": {"photons": 1000, "seed": 3}
+})";
+
+json parsed_valid() { return json::parse(valid_spec); }
+
+// Loads a modified copy of the valid spec and returns the error message ("" if none).
+std::string error_of(const json& j) {
+  try {
+    load_design_from_text(j.dump(2), "spec.json", ".");
+  } catch (const spec_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(spec, valid_spec_builds_scene_and_resolves_defaults) {
+  const design d = load_design_from_text(valid_spec, "spec.json", ".");
+  EXPECT_EQ(d.name, "t");
+  EXPECT_EQ(d.scn->objects().size(), 2u);
+  EXPECT_EQ(d.scn->media().size(), 1u);
+  EXPECT_EQ(d.scn->detectors().size(), 1u);
+  EXPECT_EQ(d.solver.photons, 1000u);
+  EXPECT_EQ(d.solver.seed, 3u);
+  EXPECT_EQ(d.solver.max_bounces, 10000);
+  // Defaults appear in the resolved spec.
+  EXPECT_EQ(d.resolved["/solver/max_bounces"_json_pointer], 10000);
+  EXPECT_EQ(d.resolved["/detectors/0/absorbing"_json_pointer], true);
+  EXPECT_DOUBLE_EQ(d.resolved["/materials/silver/diffuse_fraction"_json_pointer].get<double>(), 0.0);
+}
+
+TEST(spec, out_of_range_value_names_file_and_pointer) {
+  json j = parsed_valid();
+  j["materials"]["silver"]["reflectance"] = 1.2;
+  EXPECT_EQ(error_of(j), "spec.json: /materials/silver/reflectance: must be in [0, 1], got 1.2");
+}
+
+TEST(spec, unknown_key_is_an_error_listing_valid_keys) {
+  json j = parsed_valid();
+  j["materials"]["silver"]["reflectivty"] = 0.9;
+  const std::string e = error_of(j);
+  EXPECT_NE(e.find("spec.json: /materials/silver/reflectivty: unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("reflectance"), std::string::npos) << e;
+
+  j = parsed_valid();
+  j["solver"]["photonz"] = 5;
+  EXPECT_NE(error_of(j).find("/solver/photonz: unknown key"), std::string::npos);
+  j = parsed_valid();
+  j["extra"] = 1;
+  EXPECT_NE(error_of(j).find("spec.json: /extra: unknown key"), std::string::npos);
+}
+
+TEST(spec, wrong_types_are_errors) {
+  json j = parsed_valid();
+  j["geometry"][0]["size"] = "big";
+  EXPECT_NE(error_of(j).find("/geometry/0/size: must be an array of 3 numbers"), std::string::npos);
+  j = parsed_valid();
+  j["geometry"][0]["center"][1] = "x";
+  EXPECT_NE(error_of(j).find("/geometry/0/center/1: must be a number"), std::string::npos);
+  j = parsed_valid();
+  j["solver"]["photons"] = 10.5;
+  EXPECT_NE(error_of(j).find("/solver/photons: must be an integer"), std::string::npos);
+  j = parsed_valid();
+  j["detectors"][0]["absorbing"] = 1;
+  EXPECT_NE(error_of(j).find("/detectors/0/absorbing: must be true or false"), std::string::npos);
+}
+
+TEST(spec, unknown_type_lists_valid_names) {
+  json j = parsed_valid();
+  j["materials"]["silver"]["type"] = "chrome";
+  const std::string e = error_of(j);
+  EXPECT_NE(e.find("/materials/silver/type: unknown material type 'chrome'"), std::string::npos) << e;
+  EXPECT_NE(e.find("mirror, dielectric, absorber, lambertian"), std::string::npos) << e;
+  j = parsed_valid();
+  j["geometry"][0]["type"] = "sphere";
+  EXPECT_NE(error_of(j).find("valid: box, cylinder, rectangle, disc, mesh"), std::string::npos);
+  j = parsed_valid();
+  j["sources"][0]["type"] = "laser";
+  EXPECT_NE(error_of(j).find("/sources/0/type: unknown source type 'laser'"), std::string::npos);
+}
+
+TEST(spec, references_and_ids_are_checked) {
+  json j = parsed_valid();
+  j["geometry"][1]["material"] = "gold";
+  EXPECT_NE(error_of(j).find("/geometry/1/material: no material named 'gold'"), std::string::npos);
+  j = parsed_valid();
+  j["detectors"][0]["id"] = "rod";
+  EXPECT_NE(error_of(j).find("/detectors/0/id: duplicate id 'rod'"), std::string::npos);
+  j = parsed_valid();
+  j["geometry"][1]["material"] = "pmma";
+  EXPECT_NE(error_of(j).find("/geometry/1/material: a dielectric fills a closed solid"),
+            std::string::npos);
+}
+
+TEST(spec, inline_material_and_role_materials) {
+  json j = parsed_valid();
+  j["geometry"][1]["material"] = {{"type", "lambertian"}, {"reflectance", 0.8}};
+  j["geometry"].push_back({{"id", "can"}, {"type", "cylinder"}, {"material", "silver"},
+                           {"base", {0, 0, 200}}, {"axis", {0, 0, 1}}, {"radius", 5},
+                           {"length", 10}, {"role_materials", {{"top_cap", {{"type", "absorber"}}}}}});
+  EXPECT_EQ(error_of(j), "");
+  j["geometry"][2]["role_materials"] = {{"lid", "silver"}};
+  EXPECT_NE(error_of(j).find("/geometry/2/role_materials/lid: no surface role 'lid'"),
+            std::string::npos);
+}
+
+TEST(spec, geometry_and_detector_checks) {
+  json j = parsed_valid();
+  j["geometry"][0]["size"] = {10, 0, 100};
+  EXPECT_NE(error_of(j).find("/geometry/0/size: every extent must be > 0"), std::string::npos);
+  j = parsed_valid();
+  j["detectors"][0]["normal"] = {0, 0, 0};
+  EXPECT_NE(error_of(j).find("/detectors/0/normal: must be a non-zero direction"), std::string::npos);
+  j = parsed_valid();
+  j["detectors"][0]["up"] = {0, 0, 2};
+  EXPECT_NE(error_of(j).find("/detectors/0/up: must not be parallel to normal"), std::string::npos);
+  j = parsed_valid();
+  j["detectors"][0]["cells"] = {0, 4};
+  EXPECT_NE(error_of(j).find("/detectors/0/cells/0: must be in [1, 4096], got 0"), std::string::npos);
+  j = parsed_valid();
+  j["sources"] = json::array();
+  EXPECT_NE(error_of(j).find("/sources: must not be empty"), std::string::npos);
+  j = parsed_valid();
+  j["sources"][0]["flux_lm"] = 0;
+  EXPECT_NE(error_of(j).find("/sources/0/flux_lm: must be > 0, got 0"), std::string::npos);
+  j = parsed_valid();
+  j.erase("name");
+  EXPECT_NE(error_of(j).find("spec.json: /name: is required"), std::string::npos);
+}
+
+TEST(spec, malformed_json_reports_line_column_and_caret) {
+  const std::string text = "{\n  \"name\": \"x\",\n  \"sources\": [1,,]\n}\n";
+  try {
+    load_design_from_text(text, "bad.json", ".");
+    FAIL() << "no error";
+  } catch (const spec_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("bad.json:3:"), std::string::npos) << m;
+    EXPECT_NE(m.find("malformed JSON"), std::string::npos) << m;
+    EXPECT_NE(m.find("\"sources\": [1,,]"), std::string::npos) << m;
+    EXPECT_NE(m.find('^'), std::string::npos) << m;
+  }
+}
+
+TEST(spec, mesh_files_are_read_and_checked) {
+  const auto dir = std::filesystem::temp_directory_path() / "lightguide_spec_test";
+  std::filesystem::create_directories(dir);
+  {  // A closed tetrahedron and an open one (a face removed).
+    std::ofstream(dir / "tet.obj") << "v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 10\n"
+                                      "f 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
+    std::ofstream(dir / "open.obj") << "v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 10\n"
+                                       "f 1 3 2\nf 1 2 4\nf 2 3 4\n";
+  }
+  json j = parsed_valid();
+  j["geometry"][0] = {{"id", "tet"}, {"type", "mesh"}, {"material", "pmma"}, {"file", "tet.obj"}};
+  EXPECT_NO_THROW(load_design_from_text(j.dump(), "spec.json", dir.string()));
+  j["geometry"][0]["file"] = "open.obj";
+  try {
+    load_design_from_text(j.dump(), "spec.json", dir.string());
+    FAIL() << "open mesh accepted as a solid";
+  } catch (const spec_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("/geometry/0"), std::string::npos) << m;
+    EXPECT_NE(m.find("open.obj"), std::string::npos) << m;
+    EXPECT_NE(m.find("face"), std::string::npos) << m;
+  }
+  j["geometry"][0]["file"] = "missing.stl";
+  EXPECT_NE(error_of(j).find("/geometry/0/file:"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lg
