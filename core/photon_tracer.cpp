@@ -7,6 +7,7 @@
 #include <tbb/task_arena.h>
 #include <xmmintrin.h>
 
+#include <cfloat>
 #include <chrono>
 #include <numeric>
 #include <stdexcept>
@@ -140,37 +141,52 @@ class tracer {
       ++bounces;
 
       interaction it{d, cos_d < 0.0 ? h.ng : vec3(-h.ng), 1.0, 1.0};
-      bool entering = false;
+      int mat = sf.material;
+      media_stack after = media;  // the media beyond the surface, if the photon crosses it
       if (sf.solid >= 0) {
         // Outward normals: arriving against the normal means entering the solid.
-        entering = cos_d < 0.0;
-        const int beyond = entering ? sf.solid : top_without(media, sf.solid);
-        const int here = entering ? cur : sf.solid;
+        const bool entering = cos_d < 0.0;
+        const int here = entering || cur == sf.solid ? cur : sf.solid;
+        cross(after, sf.solid, entering);
+        // Touching solids: a coincident face of another solid changes the medium beyond.
+        if (s_.solids_may_touch()) {
+          const double tol = coincidence_tolerance(h.p, cos_d);
+          ray_hit h2;
+          if (s_.intersect_excluding(o, d, h.geom, h.t - tol, h.t + tol, h2)) {
+            const surface& s2 = surfaces[h2.surface];
+            if (s2.solid >= 0 && s2.solid != sf.solid) {
+              cross(after, s2.solid, d.dot(h2.ng) < 0.0);
+              if (!materials[s2.material]->is_dielectric()) mat = s2.material;  // opaque wins
+            }
+          }
+        }
         it.n1 = here >= 0 ? mediums[here].ior : 1.0;
-        it.n2 = beyond >= 0 ? mediums[beyond].ior : 1.0;
+        it.n2 = after.top() >= 0 ? mediums[after.top()].ior : 1.0;
       }
 
-      const scatter_result r = materials[sf.material]->sample(it, rng);
+      const scatter_result r = materials[mat]->sample(it, rng);
       if (r.kind == scatter_kind::absorbed) {
-        ++t.ledger.absorbed_surface[sf.material];
+        ++t.ledger.absorbed_surface[mat];
         return;
       }
-      if (r.kind == scatter_kind::transmitted && sf.solid >= 0) {
-        if (entering)
-          media.push(sf.solid);
-        else
-          media.remove(sf.solid);
-      }
+      if (r.kind == scatter_kind::transmitted) media = after;
       d = r.dir;
       o = scene::offset_origin(h.p, h.ng, d);
     }
   }
 
  private:
-  static int top_without(const media_stack& m, int solid) {
-    for (int i = m.size - 1; i >= 0; --i)
-      if (m.ids[i] != solid) return m.ids[i];
-    return -1;
+  static void cross(media_stack& m, int solid, bool entering) {
+    if (entering)
+      m.push(solid);
+    else
+      m.remove(solid);
+  }
+
+  // How far apart (along the ray) two faces may be and still count as one interface.
+  static double coincidence_tolerance(const vec3& p, double cos_d) {
+    const double scale = std::max(1.0, p.cwiseAbs().maxCoeff());
+    return 8.0 * double(FLT_EPSILON) * scale / std::max(std::abs(cos_d), 1e-3);
   }
 
   static void tally(const detector_frame& df, detector_counts& dc, int batch, const vec3& p) {

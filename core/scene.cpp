@@ -30,7 +30,8 @@ RTCDevice shared_device() {
 scene::scene() : device_(shared_device()) {
   rtc_scene_ = rtcNewScene(device_);
   // Robust mode: watertight triangle tests, so grazing rays cannot slip through shared edges.
-  rtcSetSceneFlags(rtc_scene_, RTC_SCENE_FLAG_ROBUST);
+  // The context filter finds faces of touching solids that coincide with the first hit.
+  rtcSetSceneFlags(rtc_scene_, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   rtcSetSceneBuildQuality(rtc_scene_, RTC_BUILD_QUALITY_HIGH);
 }
 
@@ -135,6 +136,19 @@ void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface)
 void scene::commit() {
   rtcCommitScene(rtc_scene_);
   committed_ = true;
+  // Solids whose (slightly grown) boxes meet may share faces: only then look for coincident hits.
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (const auto& o : objects_) {
+    if (o.medium < 0) continue;
+    Eigen::AlignedBox3d b;
+    for (const vec3& p : o.mesh.positions) b.extend(p);
+    const double pad = 1e-4 * std::max(1.0, b.diagonal().norm());
+    boxes.push_back(Eigen::AlignedBox3d(b.min().array() - pad, b.max().array() + pad));
+  }
+  solids_may_touch_ = false;
+  for (size_t i = 0; i < boxes.size(); ++i)
+    for (size_t j = i + 1; j < boxes.size(); ++j)
+      if (boxes[i].intersects(boxes[j])) solids_may_touch_ = true;
   source_media_.clear();
   for (const auto& s : sources_) source_media_.push_back(media_at(s->reference_point()));
 }
@@ -151,9 +165,9 @@ double scene::total_flux_lm() const {
   return f;
 }
 
-bool scene::intersect(const vec3& o, const vec3& d, ray_hit& hit, double tfar) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
+namespace {
+
+RTCRayHit make_ray(const vec3& o, const vec3& d, double tnear, double tfar) {
   RTCRayHit rh;
   rh.ray.org_x = float(o.x());
   rh.ray.org_y = float(o.y());
@@ -161,16 +175,34 @@ bool scene::intersect(const vec3& o, const vec3& d, ray_hit& hit, double tfar) c
   rh.ray.dir_x = float(d.x());
   rh.ray.dir_y = float(d.y());
   rh.ray.dir_z = float(d.z());
-  rh.ray.tnear = 0.0f;
+  rh.ray.tnear = float(tnear);
   rh.ray.tfar = tfar < double(FLT_MAX) ? float(tfar) : std::numeric_limits<float>::infinity();
   rh.ray.mask = ~0u;
   rh.ray.time = 0.0f;
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
+// Intersection context that rejects every hit on one geometry.
+struct excluding_context {
+  RTCIntersectContext base;  // first member: Embree passes &base back to the filter
+  unsigned exclude;
+};
+
+void reject_excluded(const RTCFilterFunctionNArguments* args) {
+  const auto* ctx = reinterpret_cast<const excluding_context*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i)
+    if (args->valid[i] != 0 && RTCHitN_geomID(args->hit, args->N, i) == ctx->exclude)
+      args->valid[i] = 0;
+}
+
+}  // namespace
+
+bool scene::trace(RTCRayHit& rh, RTCIntersectContext& ctx, ray_hit& hit) const {
   rtcIntersect1(rtc_scene_, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-
   // Rebuild the point from barycentrics in double: it then lies on the triangle's plane to
   // double precision, so offsetting along the normal reliably leaves the surface.
   const geometry_record& g = geometries_[rh.hit.geomID];
@@ -182,7 +214,25 @@ bool scene::intersect(const vec3& o, const vec3& d, ray_hit& hit, double tfar) c
   hit.p = v0 + double(rh.hit.u) * e1 + double(rh.hit.v) * e2;
   hit.ng = e1.cross(e2).normalized();
   hit.surface = g.face_surface[rh.hit.primID];
+  hit.geom = rh.hit.geomID;
   return true;
+}
+
+bool scene::intersect(const vec3& o, const vec3& d, ray_hit& hit, double tfar) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh = make_ray(o, d, 0.0, tfar);
+  return trace(rh, ctx, hit);
+}
+
+bool scene::intersect_excluding(const vec3& o, const vec3& d, unsigned exclude, double tnear,
+                                double tfar, ray_hit& hit) const {
+  excluding_context ctx;
+  rtcInitIntersectContext(&ctx.base);
+  ctx.base.filter = reject_excluded;
+  ctx.exclude = exclude;
+  RTCRayHit rh = make_ray(o, d, std::max(0.0, tnear), tfar);
+  return trace(rh, ctx.base, hit);
 }
 
 vec3 scene::offset_origin(const vec3& p, const vec3& ng, const vec3& side) {

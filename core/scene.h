@@ -45,6 +45,7 @@ struct ray_hit {
   vec3 p;        // hit point reconstructed on the triangle (double precision)
   vec3 ng;       // unit geometric normal as the mesh is wound (outward for solids)
   int surface;
+  unsigned geom;  // Embree geometry id
 };
 
 inline constexpr int max_media_depth = 8;
@@ -90,6 +91,11 @@ class scene {
   // Nearest hit along o + t d, t in (0, tfar). Returns false on a miss.
   bool intersect(const vec3& o, const vec3& d, ray_hit& hit,
                  double tfar = std::numeric_limits<double>::infinity()) const;
+  // Nearest hit with t in [tnear, tfar] on any geometry but `exclude` (finds coincident faces).
+  bool intersect_excluding(const vec3& o, const vec3& d, unsigned exclude, double tnear,
+                           double tfar, ray_hit& hit) const;
+  // True when two solids' bounding boxes touch or overlap, so faces may coincide.
+  bool solids_may_touch() const { return solids_may_touch_; }
   // Origin for a new ray leaving point p on the side of normal n that `side` points to.
   static vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& side);
 
@@ -114,10 +120,12 @@ class scene {
     std::vector<std::array<uint32_t, 3>> triangles;
   };
   void attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface);
+  bool trace(RTCRayHit& rh, RTCIntersectContext& ctx, ray_hit& hit) const;
 
   RTCDevice device_ = nullptr;
   RTCScene rtc_scene_ = nullptr;
   bool committed_ = false;
+  bool solids_may_touch_ = false;
   std::vector<std::unique_ptr<material>> materials_;
   std::vector<std::string> material_names_;
   std::vector<scene_object> objects_;

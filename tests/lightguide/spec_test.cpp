@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <cmath>
+
 #include "lightguide/design.h"
 
 namespace lg {
@@ -188,6 +190,42 @@ TEST(spec, mesh_files_are_read_and_checked) {
   }
   j["geometry"][0]["file"] = "missing.stl";
   EXPECT_NE(error_of(j).find("/geometry/0/file:"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lg
+
+// Physics through the spec loader: two index-matched PMMA blocks that touch act as one slab, so
+// a normal beam sees two interfaces, not four: T = (1-R)/(1+R) with R = ((n-1)/(n+1))^2.
+#include "core/photon_tracer.h"
+
+namespace lg {
+namespace {
+
+TEST(spec_physics, touching_index_matched_solids_behave_as_one_slab) {
+  const char* text = R"({"name": "touching",
+   "materials": {"pmma": {"type": "dielectric", "ior": 1.49}},
+   "geometry": [
+    {"id": "a", "type": "box", "material": "pmma", "center": [0,0,5], "size": [10,10,10]},
+    {"id": "b", "type": "box", "material": "pmma", "center": [0,0,15], "size": [10,10,10]}],
+   "sources": [{"type": "collimated_disc", "flux_lm": 1, "center": [0,0,-1],
+                "direction": [0,0,1], "radius": 2}],
+   "detectors": [{"id": "t", "type": "irradiance_plane", "center": [0,0,21],
+                  "normal": [0,0,-1], "size": [12,12], "cells": [1,1]}],
+   "solver": {"photons": 400000}})";
+  const design d = load_design_from_text(text, "touching.json", ".");
+  ASSERT_TRUE(d.scn->solids_may_touch());
+  trace_settings ts;
+  ts.photons = d.solver.photons;
+  const trace_result r = trace_photons(*d.scn, ts);
+  const double R = std::pow(0.49 / 2.49, 2.0), expected = (1.0 - R) / (1.0 + R);
+  const double n = double(r.ledger.emitted);
+  const double measured = double(r.detectors[0].total()) / n;
+  const double sigma = std::sqrt(expected * (1.0 - expected) / n);
+  EXPECT_NEAR(measured, expected, 5.0 * sigma);
+  // Four interfaces (the joint seen as air) would give (1-R)/(1+3R): far outside the bound.
+  EXPECT_GT(std::abs(measured - (1.0 - R) / (1.0 + 3.0 * R)), 10.0 * sigma);
+  EXPECT_TRUE(r.ledger.closes());
 }
 
 }  // namespace
