@@ -2,6 +2,7 @@ add_library(lightguide_core
   detector.cpp
   exr_image.cpp
   fresnel.cpp
+  interface.cpp
   material.cpp
   materials/absorber.cpp
   materials/dielectric.cpp

@@ -1,0 +1,53 @@
+#include "core/interface.h"
+
+#include <cfloat>
+
+namespace lg {
+namespace {
+
+void cross(media_stack& m, int solid, bool entering) {
+  if (entering)
+    m.push(solid);
+  else
+    m.remove(solid);
+}
+
+// How far apart (along the ray) two faces may be and still count as one interface.
+double coincidence_tolerance(const vec3& p, double cos_d) {
+  const double scale = std::max(1.0, p.cwiseAbs().maxCoeff());
+  return 8.0 * double(FLT_EPSILON) * scale / std::max(std::abs(cos_d), 1e-3);
+}
+
+}  // namespace
+
+surface_crossing resolve_crossing(const scene& s, const ray_hit& h, const vec3& o, const vec3& d,
+                                  const media_stack& media) {
+  const surface& sf = s.surfaces()[h.surface];
+  const double cos_d = d.dot(h.ng);  // < 0: arriving on the side the normal points to
+  surface_crossing c{{d, cos_d < 0.0 ? h.ng : vec3(-h.ng), 1.0, 1.0}, sf.material, media};
+  if (sf.solid < 0) return c;
+
+  const auto& mediums = s.media();
+  const int cur = media.top();
+  // Outward normals: arriving against the normal means entering the solid.
+  const bool entering = cos_d < 0.0;
+  const int here = entering || cur == sf.solid ? cur : sf.solid;
+  cross(c.after, sf.solid, entering);
+  // Touching solids: a coincident face of another solid changes the medium beyond.
+  if (s.solids_may_touch()) {
+    const double tol = coincidence_tolerance(h.p, cos_d);
+    ray_hit h2;
+    if (s.intersect_excluding(o, d, h.geom, h.t - tol, h.t + tol, h2)) {
+      const surface& s2 = s.surfaces()[h2.surface];
+      if (s2.solid >= 0 && s2.solid != sf.solid) {
+        cross(c.after, s2.solid, d.dot(h2.ng) < 0.0);
+        if (!s.materials()[s2.material]->is_dielectric()) c.material = s2.material;  // opaque wins
+      }
+    }
+  }
+  c.it.n1 = here >= 0 ? mediums[here].ior : 1.0;
+  c.it.n2 = c.after.top() >= 0 ? mediums[c.after.top()].ior : 1.0;
+  return c;
+}
+
+}  // namespace lg

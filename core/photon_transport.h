@@ -1,0 +1,140 @@
+// The photon transport loop, shared by the forward tracer and the SPPM photon passes.
+// Internal to core: include only from solver implementations.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/interface.h"
+#include "core/photon_tracer.h"
+
+namespace lg {
+
+// Per-thread accumulators, merged once at the end.
+struct tallies {
+  photon_ledger ledger;
+  std::vector<detector_counts> detectors;
+  std::vector<uint64_t> batch_photons;
+  uint64_t segments = 0;
+};
+
+// Detector frames resolved once, so the hot loop does no frame construction.
+struct detector_frame {
+  vec3 center, right, up;
+  double half_w, half_h, inv_cell_w, inv_cell_h;
+  int nx, ny;
+  bool absorbing;
+};
+
+class tracer {
+ public:
+  tracer(const scene& s, const trace_settings& st) : s_(s), st_(st) {
+    for (const auto& d : s.detectors())
+      frames_.push_back({d.center, d.right_axis(), d.up_axis(), 0.5 * d.width, 0.5 * d.height,
+                         d.nx / d.width, d.ny / d.height, d.nx, d.ny, d.absorbing});
+    double acc = 0.0;
+    for (const auto& src : s.sources()) cumulative_.push_back(acc += src->flux_lm());
+  }
+
+  tallies make_tallies() const {
+    tallies t;
+    t.ledger.absorbed_surface.assign(s_.materials().size(), 0);
+    t.ledger.absorbed_bulk.assign(s_.media().size(), 0);
+    for (const auto& d : s_.detectors())
+      t.detectors.push_back({d.cell_count(), st_.batches,
+                             std::vector<uint64_t>(size_t(d.cell_count()) * st_.batches, 0)});
+    t.batch_photons.assign(st_.batches, 0);
+    return t;
+  }
+
+  // Traces one photon on random stream `stream`, counting it into `batch`. on_hit(h, d) sees
+  // every surface and detector hit (before the interaction) with the arriving direction d.
+  template <class hook>
+  void trace(uint64_t stream, int batch, tallies& t, hook&& on_hit) const {
+    pcg32 rng(st_.seed, stream);
+    ++t.batch_photons[batch];
+    ++t.ledger.emitted;
+
+    // Pick a source in proportion to its flux; every photon carries total_flux / N.
+    const double u = rng.uniform() * cumulative_.back();
+    size_t si = 0;
+    while (si + 1 < cumulative_.size() && u >= cumulative_[si]) ++si;
+    const emission e = s_.sources()[si]->sample(rng);
+    media_stack media = s_.source_media(si);
+    vec3 o = e.position, d = e.direction;
+    const auto& surfaces = s_.surfaces();
+    const auto& mediums = s_.media();
+    const auto& materials = s_.materials();
+
+    for (int bounces = 0;;) {
+      ray_hit h;
+      const bool hit = s_.intersect(o, d, h);
+      ++t.segments;
+
+      // Bulk absorption: sample a free path in the current medium (Beer-Lambert).
+      const int cur = media.top();
+      if (cur >= 0 && mediums[cur].absorption_per_mm > 0.0) {
+        const double free_path = -std::log1p(-rng.uniform()) / mediums[cur].absorption_per_mm;
+        if (!hit || free_path < h.t) {
+          ++t.ledger.absorbed_bulk[cur];
+          return;
+        }
+      }
+      if (!hit) {
+        ++t.ledger.escaped;
+        return;
+      }
+
+      const surface& sf = surfaces[h.surface];
+      const double cos_d = d.dot(h.ng);  // < 0: arriving on the side the normal points to
+      on_hit(h, d);
+
+      if (sf.detector >= 0) {
+        const detector_frame& df = frames_[sf.detector];
+        const bool front = cos_d < 0.0;
+        if (front) tally(df, t.detectors[sf.detector], batch, h.p);
+        if (df.absorbing) {
+          if (front)
+            ++t.ledger.detected;
+          else
+            ++t.ledger.absorbed_detector_back;
+          return;
+        }
+        o = scene::offset_origin(h.p, h.ng, d);  // a virtual plane: pass through
+        continue;
+      }
+
+      if (bounces >= st_.max_bounces) {
+        ++t.ledger.terminated;
+        return;
+      }
+      ++bounces;
+
+      const surface_crossing c = resolve_crossing(s_, h, o, d, media);
+      const int mat = c.material;
+      const scatter_result r = materials[mat]->sample(c.it, rng);
+      if (r.kind == scatter_kind::absorbed) {
+        ++t.ledger.absorbed_surface[mat];
+        return;
+      }
+      if (r.kind == scatter_kind::transmitted) media = c.after;
+      d = r.dir;
+      o = scene::offset_origin(h.p, h.ng, d);
+    }
+  }
+
+ private:
+  static void tally(const detector_frame& df, detector_counts& dc, int batch, const vec3& p) {
+    const vec3 q = p - df.center;
+    const int ix = std::clamp(int((q.dot(df.right) + df.half_w) * df.inv_cell_w), 0, df.nx - 1);
+    const int iy = std::clamp(int((q.dot(df.up) + df.half_h) * df.inv_cell_h), 0, df.ny - 1);
+    ++dc.counts[size_t(batch) * dc.cells + size_t(iy) * df.nx + ix];
+  }
+
+  const scene& s_;
+  const trace_settings& st_;
+  std::vector<detector_frame> frames_;
+  std::vector<double> cumulative_;
+};
+
+}  // namespace lg
