@@ -213,6 +213,34 @@ bool scene::trace(RTCRayHit& rh, RTCIntersectContext& ctx, ray_hit& hit) const {
   hit.t = rh.ray.tfar;
   hit.p = v0 + double(rh.hit.u) * e1 + double(rh.hit.v) * e2;
   hit.ng = e1.cross(e2).normalized();
+  // Float barycentrics can put the point just outside the triangle (u + v = 1 + 1 ulp). At a
+  // corner of a solid the offset origin then lies outside the neighbouring face and the photon
+  // escapes (1 in 20000 photons in a 2 x 2 x 1000 mm TIR rod). Keep the point one offset
+  // distance inside every edge, or midway where the triangle is narrower than that (the tips of
+  // long thin triangles).
+  {
+    const vec3 corner[3] = {v0, v0 + e1, v0 + e2};
+    vec3 inward[3];
+    double dist[3];
+    for (int k = 0; k < 3; ++k) {
+      inward[k] = hit.ng.cross(corner[(k + 1) % 3] - corner[k]).normalized();
+      dist[k] = (hit.p - corner[k]).dot(inward[k]);
+    }
+    const double margin = (offset_origin(hit.p, hit.ng, hit.ng) - hit.p).norm();
+    for (int pass = 0; pass < 2; ++pass)  // a second pass settles points outside two edges
+      for (int k = 0; k < 3; ++k) {
+        if (dist[k] >= margin) continue;
+        double room = std::numeric_limits<double>::infinity();  // to the far side along inward[k]
+        for (int j = 0; j < 3; ++j) {
+          const double rate = inward[k].dot(inward[j]);
+          if (j != k && rate < 0.0) room = std::min(room, dist[j] / -rate);
+        }
+        const double step = std::min(margin - dist[k], 0.5 * (room - dist[k]));
+        if (step <= 0.0) continue;
+        hit.p += step * inward[k];
+        for (int j = 0; j < 3; ++j) dist[j] += step * inward[k].dot(inward[j]);
+      }
+  }
   hit.surface = g.face_surface[rh.hit.primID];
   hit.geom = rh.hit.geomID;
   return true;

@@ -1,0 +1,14 @@
+add_executable(core_tests
+  stats.cpp
+  sampling_test.cpp
+  source_test.cpp
+  fresnel_test.cpp
+  mesh_test.cpp
+  media_test.cpp
+  transport_test.cpp
+  determinism_test.cpp
+)
+target_link_libraries(core_tests PRIVATE lightguide_core GTest::gtest_main)
+
+include(GoogleTest)
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)

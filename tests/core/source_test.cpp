@@ -1,0 +1,116 @@
+// Emission distributions of the light sources: positions and directions by chi-square on grids
+// where the analytic distribution is uniform (see sampling_test.cpp for the coordinates).
+#include <gtest/gtest.h>
+
+#include "core/source.h"
+#include "tests/core/stats.h"
+
+namespace lg {
+namespace {
+
+using test::false_alarm;
+
+constexpr int samples = 500'000;
+constexpr int grid = 20;  // 400 bins, 1250 samples each
+
+// An orientation that is not axis-aligned, so frame construction is exercised.
+const vec3 tilted_normal = vec3(1.0, -2.0, 0.5).normalized();
+const vec3 centre(3.0, -7.0, 11.0);
+
+TEST(sources, point_source_emits_isotropically_from_its_position) {
+  const vec3 p(1.0, 2.0, 3.0);
+  const auto src = make_point_source(10.0, p);
+  EXPECT_EQ(src->flux_lm(), 10.0);
+  EXPECT_EQ(src->reference_point(), p);
+  pcg32 rng(test::test_seed(), 0);
+  test::grid_histogram h(grid, grid);
+  for (int i = 0; i < samples; ++i) {
+    const emission e = src->sample(rng);
+    ASSERT_EQ(e.position, p);
+    ASSERT_NEAR(e.direction.norm(), 1.0, 1e-12);
+    h.add(0.5 * (e.direction.z() + 1.0), test::azimuth_fraction(e.direction, vec3::UnitZ()));
+  }
+  const auto r = h.uniform_test();
+  EXPECT_GT(r.p, false_alarm) << r.summary;
+}
+
+TEST(sources, lambertian_disc_is_uniform_in_area_and_cosine_in_direction) {
+  const double radius = 4.0;
+  const auto src = make_lambertian_disc(1.0, centre, tilted_normal, radius);
+  pcg32 rng(test::test_seed(), 0);
+  test::grid_histogram pos(grid, grid), dir(grid, grid), joint(grid, grid);
+  for (int i = 0; i < samples; ++i) {
+    const emission e = src->sample(rng);
+    const vec3 q = e.position - centre;
+    ASSERT_NEAR(q.dot(tilted_normal), 0.0, 1e-12);
+    ASSERT_NEAR(e.direction.norm(), 1.0, 1e-12);
+    const double r2 = q.squaredNorm() / (radius * radius);
+    const double c = e.direction.dot(tilted_normal);
+    pos.add(r2, test::azimuth_fraction(q, tilted_normal));
+    // Emission behind the disc counts as outside the domain and fails the test.
+    dir.add(c >= 0.0 ? c * c : -1.0, test::azimuth_fraction(e.direction, tilted_normal));
+    joint.add(r2, c * c);  // position and direction are independent
+  }
+  for (const auto* h : {&pos, &dir, &joint}) {
+    const auto r = h->uniform_test();
+    EXPECT_GT(r.p, false_alarm / 3) << r.summary;
+  }
+}
+
+TEST(sources, lambertian_rect_is_uniform_over_width_by_height) {
+  const double w = 6.0, hgt = 2.0;
+  const vec3 up = vec3(0.0, 0.0, 1.0);
+  const auto src = make_lambertian_rect(1.0, centre, tilted_normal, up, w, hgt);
+  // The documented frame: y along up (made perpendicular to the normal), x along up x normal.
+  const vec3 y_axis = (up - tilted_normal * tilted_normal.dot(up)).normalized();
+  const vec3 x_axis = y_axis.cross(tilted_normal);
+  pcg32 rng(test::test_seed(), 0);
+  test::grid_histogram pos(grid, grid), dir(grid, grid);
+  for (int i = 0; i < samples; ++i) {
+    const emission e = src->sample(rng);
+    const vec3 q = e.position - centre;
+    ASSERT_NEAR(q.dot(tilted_normal), 0.0, 1e-12);
+    pos.add(q.dot(x_axis) / w + 0.5, q.dot(y_axis) / hgt + 0.5);
+    const double c = e.direction.dot(tilted_normal);
+    dir.add(c >= 0.0 ? c * c : -1.0, test::azimuth_fraction(e.direction, tilted_normal));
+  }
+  for (const auto* h : {&pos, &dir}) {
+    const auto r = h->uniform_test();
+    EXPECT_GT(r.p, false_alarm / 2) << r.summary;
+  }
+}
+
+class collimated_divergence : public ::testing::TestWithParam<double> {};
+
+TEST_P(collimated_divergence, beam_is_a_disc_with_uniform_cone_of_directions) {
+  const double div_deg = GetParam(), radius = 2.5;
+  const vec3 axis = tilted_normal;
+  const auto src = make_collimated_disc(1.0, centre, axis, radius, div_deg);
+  const double cos_div = std::cos(deg_to_rad(div_deg));
+  pcg32 rng(test::test_seed(), 0);
+  test::grid_histogram pos(grid, grid), dir(grid, grid);
+  for (int i = 0; i < samples; ++i) {
+    const emission e = src->sample(rng);
+    const vec3 q = e.position - centre;
+    ASSERT_NEAR(q.dot(axis), 0.0, 1e-12);  // the disc is perpendicular to the beam
+    ASSERT_NEAR(e.direction.norm(), 1.0, 1e-12);
+    pos.add(q.squaredNorm() / (radius * radius), test::azimuth_fraction(q, axis));
+    if (div_deg == 0.0) {
+      ASSERT_LT((e.direction - axis).norm(), 1e-15);
+    } else {
+      dir.add((1.0 - e.direction.dot(axis)) / (1.0 - cos_div),
+              test::azimuth_fraction(e.direction, axis));
+    }
+  }
+  const auto rp = pos.uniform_test();
+  EXPECT_GT(rp.p, false_alarm / 2) << rp.summary;
+  if (div_deg > 0.0) {
+    const auto rd = dir.uniform_test();
+    EXPECT_GT(rd.p, false_alarm / 2) << rd.summary;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(half_angles_deg, collimated_divergence, ::testing::Values(0.0, 2.0, 15.0));
+
+}  // namespace
+}  // namespace lg
