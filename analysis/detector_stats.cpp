@@ -57,4 +57,24 @@ detector_stats reduce_detector(const irradiance_plane& d, const detector_counts&
   return s;
 }
 
+detector_stats detector_from_cells(const std::string& id, std::vector<estimate> cells,
+                                   estimate flux, double total_flux_lm) {
+  detector_stats s;
+  s.id = id;
+  s.flux_lm = flux;
+  s.efficiency = {flux.value / total_flux_lm, flux.stderr_ / total_flux_lm};
+  s.cell_lux = std::move(cells);
+  if (s.cell_lux.empty()) return s;
+  s.min_lux = HUGE_VAL;
+  s.max_lux = -HUGE_VAL;
+  double sum = 0.0;
+  for (const estimate& e : s.cell_lux) {
+    sum += e.value;
+    s.min_lux = std::min(s.min_lux, e.value);
+    s.max_lux = std::max(s.max_lux, e.value);
+  }
+  s.mean_lux = sum / double(s.cell_lux.size());
+  return s;
+}
+
 }  // namespace lg

@@ -30,7 +30,11 @@ struct detector_stats {
   std::vector<estimate> cell_lux;  // row-major, row iy = 0 at the detector's -y edge
 };
 
+// From histogram counts (forward tracer, or the SPPM photons as a cross-check).
 detector_stats reduce_detector(const irradiance_plane& d, const detector_counts& c,
                                const trace_result& r, double total_flux_lm);
+// From per-cell estimates (SPPM) and a flux estimate.
+detector_stats detector_from_cells(const std::string& id, std::vector<estimate> cells,
+                                   estimate flux_lm, double total_flux_lm);
 
 }  // namespace lg

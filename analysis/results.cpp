@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/exr_image.h"
+#include "core/png_image.h"
 
 namespace lg {
 namespace {
@@ -77,39 +79,90 @@ run_report reduce_run(const run_record& r) {
       {"closes", L.closes()},
   };
 
+  const auto detector_json = [&](const detector_stats& s, const irradiance_plane& d) {
+    return json{{"flux_lm", s.flux_lm.value},
+                {"flux_stderr_lm", s.flux_lm.stderr_},
+                {"efficiency", s.efficiency.value},
+                {"efficiency_stderr", s.efficiency.stderr_},
+                {"mean_lux", s.mean_lux},
+                {"min_lux", s.min_lux},
+                {"max_lux", s.max_lux},
+                {"cells", {d.nx, d.ny}},
+                {"size_mm", {d.width, d.height}},
+                {"absorbing", d.absorbing}};
+  };
   json detectors = json::object();
   for (size_t i = 0; i < r.detectors.size(); ++i) {
-    detector_stats s = reduce_detector(r.detectors[i], t.detectors[i], t, r.emitted_lm);
     const auto& d = r.detectors[i];
-    detectors[s.id] = {
-        {"flux_lm", s.flux_lm.value},
-        {"flux_stderr_lm", s.flux_lm.stderr_},
-        {"efficiency", s.efficiency.value},
-        {"efficiency_stderr", s.efficiency.stderr_},
-        {"mean_lux", s.mean_lux},
-        {"min_lux", s.min_lux},
-        {"max_lux", s.max_lux},
-        {"cells", {d.nx, d.ny}},
-        {"size_mm", {d.width, d.height}},
-        {"absorbing", d.absorbing},
-        {"photons", t.detectors[i].total()},
-    };
-    rep.detectors.push_back(std::move(s));
+    detector_stats hist = reduce_detector(d, t.detectors[i], t, r.emitted_lm);
+    json hist_json = detector_json(hist, d);
+    hist_json["photons"] = t.detectors[i].total();
+    if (r.sppm) {
+      const sppm_image& img = r.sppm->detectors[i];
+      std::vector<estimate> cells(img.value.size());
+      for (size_t k = 0; k < cells.size(); ++k) cells[k] = {img.value[k], img.stderr_[k]};
+      detector_stats s = detector_from_cells(
+          d.id, std::move(cells),
+          {r.sppm->detector_flux_lm[i], r.sppm->detector_flux_stderr_lm[i]}, r.emitted_lm);
+      json j = detector_json(s, d);
+      j["estimator"] = "sppm";
+      // The same photons binned by cell: an independent check of the SPPM estimate.
+      j["histogram"] = hist_json;
+      detectors[d.id] = j;
+      rep.detectors.push_back(std::move(s));
+    } else {
+      hist_json["estimator"] = "histogram";
+      detectors[d.id] = hist_json;
+      rep.detectors.push_back(std::move(hist));
+    }
+  }
+
+  json cameras = json::object();
+  for (size_t i = 0; r.sppm && i < r.cameras.size(); ++i) {
+    const sppm_image& img = r.sppm->cameras[i];
+    camera_stats c;
+    c.id = r.cameras[i].id;
+    c.width = img.width;
+    c.height = img.height;
+    c.min_cd_m2 = HUGE_VAL;
+    c.max_cd_m2 = -HUGE_VAL;
+    double sum = 0.0, var = 0.0;
+    for (size_t k = 0; k < img.value.size(); ++k) {
+      c.pixels.push_back({img.value[k], img.stderr_[k]});
+      sum += img.value[k];
+      var += img.stderr_[k] * img.stderr_[k];
+      c.min_cd_m2 = std::min(c.min_cd_m2, img.value[k]);
+      c.max_cd_m2 = std::max(c.max_cd_m2, img.value[k]);
+    }
+    const double n = double(img.value.size());
+    c.mean_cd_m2 = sum / n;
+    cameras[c.id] = {{"mean_cd_m2", c.mean_cd_m2},
+                     {"mean_stderr_cd_m2", std::sqrt(var) / n},
+                     {"min_cd_m2", c.min_cd_m2},
+                     {"max_cd_m2", c.max_cd_m2},
+                     {"pixels", {c.width, c.height}}};
+    rep.cameras.push_back(std::move(c));
   }
 
   rep.summary = {
       {"name", r.spec_name},
       {"spec", r.spec_file},
       {"complete", t.complete},
-      {"method", "forward"},
+      {"method", r.method},
       {"photons", L.emitted},
       {"photons_requested", t.photons_requested},
       {"seed", r.seed},
       {"batches", t.batches},
       {"ledger", ledger},
       {"detectors", detectors},
+      {"cameras", cameras},
       {"resolved_spec", r.resolved_spec},
   };
+  if (r.sppm) {
+    rep.summary["sppm"] = {{"passes_done", r.sppm->passes_done},
+                           {"initial_radius_mm", r.sppm->initial_radius_mm},
+                           {"initial_cone_deg", r.sppm->initial_cone_deg}};
+  }
   return rep;
 }
 
@@ -123,8 +176,11 @@ void write_results(const std::string& dir, const run_record& r, const run_report
     csv << "# lightguide irradiance detector '" << d.id << "' of spec '" << r.spec_name << "' ("
         << r.spec_file << ")\n"
         << "# x_mm, y_mm: cell centre in the detector frame (x = up x normal, y = up), mm\n"
-        << "# illuminance_lux: lm/m^2 on the front side; stderr_lux: standard error from "
-        << r.result.batches << " independent batches\n"
+        << "# illuminance_lux: lm/m^2 on the front side ("
+        << (r.sppm ? "SPPM estimate" : "photon histogram") << "); stderr_lux: standard error from "
+        << (r.sppm ? std::to_string(r.sppm->passes_done) + " independent passes"
+                   : std::to_string(r.result.batches) + " independent batches")
+        << "\n"
         << "# photons " << r.result.ledger.emitted << ", seed " << r.seed
         << (r.result.complete ? "" : ", INCOMPLETE run") << "\n"
         << "x_mm,y_mm,illuminance_lux,stderr_lux\n";
@@ -145,8 +201,37 @@ void write_results(const std::string& dir, const run_record& r, const run_report
     write_exr_luminance(tmp, d.nx, d.ny, img);
     std::filesystem::rename(tmp, exr);
   }
+  for (const camera_stats& c : rep.cameras) {
+    std::ostringstream csv;
+    csv.precision(8);
+    csv << "# lightguide luminance camera '" << c.id << "' of spec '" << r.spec_name << "' ("
+        << r.spec_file << ")\n"
+        << "# px, py: pixel column and row (row 0 at the top); luminance_cd_m2: cd/m^2;\n"
+        << "# stderr_cd_m2: standard error from the spread of the per-pass estimates\n"
+        << "px,py,luminance_cd_m2,stderr_cd_m2\n";
+    std::vector<float> img(c.pixels.size());
+    for (int y = 0; y < c.height; ++y)
+      for (int x = 0; x < c.width; ++x) {
+        const estimate& e = c.pixels[size_t(y) * c.width + x];
+        csv << x << ',' << y << ',' << e.value << ',' << e.stderr_ << '\n';
+        img[size_t(y) * c.width + x] = float(e.value);
+      }
+    const auto base = std::filesystem::path(dir) / c.id;
+    write_file_atomic(base.string() + ".csv", csv.str());
+    write_exr_luminance(base.string() + ".partial.exr", c.width, c.height, img);
+    std::filesystem::rename(base.string() + ".partial.exr", base.string() + ".exr");
+    write_png_grey(base.string() + ".partial.png", c.width, c.height, tone_map(img));
+    std::filesystem::rename(base.string() + ".partial.png", base.string() + ".png");
+  }
   write_file_atomic((std::filesystem::path(dir) / "summary.json").string(),
                     rep.summary.dump(2) + "\n");
+  // Timings vary run to run: kept apart so summary.json is byte-identical for a spec and seed.
+  const nlohmann::json timing = {
+      {"seconds", r.result.seconds},
+      {"threads", r.threads},
+      {"ray_segments", r.result.segments},
+      {"segments_per_second", r.result.seconds > 0 ? double(r.result.segments) / r.result.seconds : 0.0}};
+  write_file_atomic((std::filesystem::path(dir) / "timing.json").string(), timing.dump(2) + "\n");
 }
 
 }  // namespace lg

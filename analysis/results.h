@@ -1,14 +1,18 @@
-// A finished run, reduced and written to a results directory: summary.json, one CSV and one
-// EXR per irradiance detector. Every file is written under a temporary name and renamed, so a
-// killed run never leaves a half-written file.
+// A finished run, reduced and written to a results directory: summary.json, a CSV and an EXR
+// per irradiance detector, and an EXR, a PNG preview and a CSV per luminance camera. Every
+// file is written under a temporary name and renamed, so a killed run never leaves a
+// half-written file.
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/detector_stats.h"
+#include "core/camera.h"
 #include "core/photon_tracer.h"
+#include "core/sppm.h"
 
 namespace lg {
 
@@ -19,19 +23,30 @@ struct run_record {
   std::vector<std::string> material_names;  // index = material id in the ledger
   std::vector<std::string> medium_names;    // index = medium id in the ledger
   std::vector<irradiance_plane> detectors;
+  std::vector<luminance_camera> cameras;
   double emitted_lm = 0.0;  // total source flux
   uint64_t seed = 0;
   int threads = 0;
-  trace_result result;
+  std::string method;             // "forward" or "sppm"
+  trace_result result;            // photon tallies and ledger (for sppm: all its photons)
+  std::optional<sppm_result> sppm;
+};
+
+struct camera_stats {
+  std::string id;
+  int width = 0, height = 0;
+  std::vector<estimate> pixels;  // cd/m^2, row 0 at the top
+  double mean_cd_m2 = 0.0, min_cd_m2 = 0.0, max_cd_m2 = 0.0;
 };
 
 struct run_report {
   nlohmann::json summary;
-  std::vector<detector_stats> detectors;
+  std::vector<detector_stats> detectors;  // the primary estimate (sppm, or the histogram)
+  std::vector<camera_stats> cameras;
 };
 
 run_report reduce_run(const run_record& r);
-// Writes summary.json, ID.csv and ID.exr into dir (created if missing).
+// Writes every result file into dir (created if missing).
 void write_results(const std::string& dir, const run_record& r, const run_report& rep);
 // Writes text to path atomically (temporary file, then rename).
 void write_file_atomic(const std::string& path, const std::string& text);

@@ -17,7 +17,7 @@ constexpr int exit_spec_error = 2;
 
 void print_table(const lg::run_record& r, const lg::run_report& rep, const std::string& dir) {
   const auto& L = rep.summary["ledger"];
-  std::printf("%s: %llu photons in %.2f s (%s)\n", r.spec_name.c_str(),
+  std::printf("%s: %s, %llu photons in %.2f s (%s)\n", r.spec_name.c_str(), r.method.c_str(),
               (unsigned long long)r.result.ledger.emitted, r.result.seconds,
               r.result.complete ? "complete" : "INCOMPLETE");
   std::printf("  emitted %.6g lm = detected %.6g + absorbed %.6g + escaped %.6g + terminated %.6g\n",
@@ -25,12 +25,15 @@ void print_table(const lg::run_record& r, const lg::run_report& rep, const std::
               L["absorbed_lm"].get<double>(), L["escaped_lm"].get<double>(),
               L["terminated_lm"].get<double>());
   if (!rep.detectors.empty()) {
-    std::printf("  %-20s %12s %16s %12s %12s %12s\n", "detector", "flux_lm", "efficiency",
+    std::printf("  %-20s %12s %18s %12s %12s %12s\n", "detector", "flux_lm", "efficiency",
                 "mean_lux", "min_lux", "max_lux");
     for (const auto& d : rep.detectors)
       std::printf("  %-20s %12.5g %9.5f±%.5f %12.5g %12.5g %12.5g\n", d.id.c_str(), d.flux_lm.value,
                   d.efficiency.value, d.efficiency.stderr_, d.mean_lux, d.min_lux, d.max_lux);
   }
+  for (const auto& c : rep.cameras)
+    std::printf("  camera %-13s mean %.5g cd/m^2 (min %.5g, max %.5g) over %d x %d pixels\n",
+                c.id.c_str(), c.mean_cd_m2, c.min_cd_m2, c.max_cd_m2, c.width, c.height);
   std::printf("results in %s\n", dir.c_str());
 }
 
@@ -38,35 +41,50 @@ int run_command(const std::string& spec, const std::string& out, std::optional<u
                 std::optional<uint64_t> seed, std::optional<int> threads, bool quiet) {
   lg::design d = lg::load_design(spec);  // spec errors surface before anything is written
   if (photons) {
-    if (*photons < uint64_t(d.solver.batches)) throw lg::spec_error(spec + ": --photons must be at least the batch count");
+    if (*photons < uint64_t(d.solver.batches))
+      throw lg::spec_error(spec + ": --photons must be at least the batch count");
     d.solver.photons = *photons;
+    // SPPM spreads the photons over its passes.
+    auto& p = d.solver.sppm;
+    p.photons_per_pass = std::max<uint64_t>(1, (*photons + uint64_t(p.passes) - 1) / uint64_t(p.passes));
   }
-  if (seed) d.solver.seed = *seed;
-  if (threads) d.solver.threads = *threads;
+  if (seed) d.solver.seed = d.solver.sppm.seed = *seed;
+  if (threads) d.solver.threads = d.solver.sppm.threads = *threads;
 
-  lg::trace_settings ts;
-  ts.photons = d.solver.photons;
-  ts.seed = d.solver.seed;
-  ts.threads = d.solver.threads;
-  ts.max_bounces = d.solver.max_bounces;
-  ts.batches = d.solver.batches;
-  lg::progress_bar bar(!quiet);
-  ts.progress = [&](uint64_t done, uint64_t total) { bar.update(done, total); };
-
+  lg::progress_bar bar(!quiet, d.solver.method == lg::solver_method::sppm ? "passes" : "photons");
   lg::run_record rec;
   rec.spec_name = d.name;
   rec.spec_file = spec;
   rec.resolved_spec = d.resolved;
   rec.resolved_spec["solver"]["photons"] = d.solver.photons;
   rec.resolved_spec["solver"]["seed"] = d.solver.seed;
-  rec.resolved_spec["solver"]["threads"] = d.solver.threads;
   rec.material_names = d.scn->material_names();
   for (const auto& m : d.scn->media()) rec.medium_names.push_back(m.name);
   rec.detectors = d.scn->detectors();
+  rec.cameras = d.scn->cameras();
   rec.emitted_lm = d.scn->total_flux_lm();
   rec.seed = d.solver.seed;
   rec.threads = d.solver.threads;
-  rec.result = lg::trace_photons(*d.scn, ts);
+
+  if (d.solver.method == lg::solver_method::forward) {
+    rec.method = "forward";
+    lg::trace_settings ts;
+    ts.photons = d.solver.photons;
+    ts.seed = d.solver.seed;
+    ts.threads = d.solver.threads;
+    ts.max_bounces = d.solver.max_bounces;
+    ts.batches = d.solver.batches;
+    ts.progress = [&](uint64_t done, uint64_t total) { bar.update(done, total); };
+    rec.result = lg::trace_photons(*d.scn, ts);
+  } else {
+    rec.method = "sppm";
+    lg::sppm_settings ss = d.solver.sppm;
+    rec.resolved_spec["solver"]["photons_per_pass"] = ss.photons_per_pass;
+    ss.progress = [&](int done, int total) { bar.update(uint64_t(done), uint64_t(total)); };
+    rec.sppm = lg::run_sppm(*d.scn, ss);
+    rec.result = rec.sppm->photons;
+    rec.result.seconds = rec.sppm->seconds;
+  }
   bar.finish();
 
   const lg::run_report rep = lg::reduce_run(rec);

@@ -8,12 +8,13 @@ namespace lg {
 
 class progress_bar {
  public:
-  explicit progress_bar(bool enabled);
+  progress_bar(bool enabled, const char* unit = "photons");
   void update(uint64_t done, uint64_t total);
   void finish();
 
  private:
   bool enabled_;
+  const char* unit_;
   bool drawn_ = false;
   std::chrono::steady_clock::time_point start_;
 };

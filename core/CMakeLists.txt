@@ -10,12 +10,16 @@ add_library(lightguide_core
   materials/mirror.cpp
   mesh.cpp
   photon_tracer.cpp
+  png_image.cpp
   sampling.cpp
   scene.cpp
   shapes.cpp
+  sppm.cpp
+  visible_point_grid.cpp
   sources/collimated_disc.cpp
   sources/lambertian_area.cpp
   sources/point.cpp
+  sources/surface_emitter.cpp
 )
 target_include_directories(lightguide_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lightguide_core PUBLIC embree Eigen3::Eigen TBB::tbb PRIVATE OpenEXR::OpenEXR)

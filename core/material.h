@@ -27,10 +27,24 @@ struct scatter_result {
   bool specular = false;    // true for mirror reflection and Fresnel reflection/refraction
 };
 
+// What an eye (importance) path does at a surface. Radiance flows against the path, so
+// `weight` is the factor on the path throughput: reflectance for specular branches (times the
+// radiance scaling (n1/n2)^2 on refraction), and the BSDF value f (1/sr) for diffuse ends.
+struct eye_scatter {
+  enum kind_t : uint8_t { absorbed, specular, diffuse } kind = absorbed;
+  vec3 dir = vec3::Zero();  // specular continuation direction
+  bool transmitted = false;
+  double weight = 0.0;
+};
+
 class material {
  public:
   virtual ~material() = default;
+  // Photon (forward) interaction, sampled analogously.
   virtual scatter_result sample(const interaction& it, pcg32& rng) const = 0;
+  // Eye path interaction: picks the specular branch or the diffuse end, each with its weight
+  // divided by the probability of picking it.
+  virtual eye_scatter sample_eye(const interaction& it, pcg32& rng) const = 0;
   // A dielectric is a smooth interface between media; its ior and absorption describe the
   // medium inside the closed solid that uses it.
   virtual bool is_dielectric() const { return false; }

@@ -107,6 +107,34 @@ int scene::add_detector(irradiance_plane d) {
 
 void scene::add_source(std::unique_ptr<source> s) { sources_.push_back(std::move(s)); }
 
+int scene::add_surface_emitter(int object, int role, bool front, double flux_lm) {
+  const scene_object& o = objects_.at(size_t(object));
+  std::vector<std::array<vec3, 3>> tris;
+  for (size_t f = 0; f < o.mesh.triangles.size(); ++f) {
+    if (role >= 0 && o.mesh.face_role[f] != role) continue;
+    const auto& t = o.mesh.triangles[f];
+    tris.push_back({o.mesh.positions[t[0]], o.mesh.positions[t[1]], o.mesh.positions[t[2]]});
+  }
+  if (tris.empty()) throw std::invalid_argument("object '" + o.id + "': no faces to emit from");
+  const std::string name = o.id + (role >= 0 ? "/" + o.mesh.roles[size_t(role)] : std::string());
+  sources_.push_back(make_surface_emitter(flux_lm, std::move(tris), front, name));
+  const int index = int(sources_.size() - 1);
+  for (auto& sf : surfaces_) {
+    if (sf.object != object) continue;
+    if (role >= 0 && sf.name != o.id + "/" + o.mesh.roles[size_t(role)]) continue;
+    if (sf.emitter >= 0)
+      throw std::invalid_argument("surface '" + sf.name + "' already has an emitter");
+    sf.emitter = index;
+    sf.emit_front = front;
+  }
+  return index;
+}
+
+int scene::add_camera(luminance_camera c) {
+  cameras_.push_back(std::move(c));
+  return int(cameras_.size() - 1);
+}
+
 void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface) {
   geometry_record rec;
   rec.face_surface = std::move(face_surface);
@@ -136,6 +164,18 @@ void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface)
 void scene::commit() {
   rtcCommitScene(rtc_scene_);
   committed_ = true;
+  bounds_ = Eigen::AlignedBox3d();
+  object_area_ = 0.0;
+  for (const auto& o : objects_) {
+    for (const vec3& p : o.mesh.positions) bounds_.extend(p);
+    object_area_ += surface_area(o.mesh);
+  }
+  for (const auto& d : detectors_) {
+    const vec3 x = 0.5 * d.width * d.right_axis(), y = 0.5 * d.height * d.up_axis();
+    for (const vec3& c : {vec3(d.center - x - y), vec3(d.center + x + y)}) bounds_.extend(c);
+    object_area_ += d.width * d.height;
+  }
+  for (const auto& src : sources_) bounds_.extend(src->reference_point());
   // Solids whose (slightly grown) boxes meet may share faces: only then look for coincident hits.
   std::vector<Eigen::AlignedBox3d> boxes;
   for (const auto& o : objects_) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/camera.h"
 #include "core/detector.h"
 #include "core/material.h"
 #include "core/mesh.h"
@@ -31,6 +32,8 @@ struct surface {
   int solid = -1;     // medium index if this face bounds a solid (then normals point outward)
   int detector = -1;  // irradiance detector index, or -1
   std::string name;   // "object/role" or "detector id", for messages and the ledger
+  int emitter = -1;   // source index if this surface emits (seen by eye paths), or -1
+  bool emit_front = true;  // emits on the side its winding normal points to
 };
 
 struct medium {
@@ -85,6 +88,10 @@ class scene {
   int add_object(scene_object o);
   int add_detector(irradiance_plane d);
   void add_source(std::unique_ptr<source> s);
+  // Lambertian emission of flux_lm from an object's faces (role -1: all roles), on the side
+  // the faces' normals point to (front) or the other. Returns the source index.
+  int add_surface_emitter(int object, int role, bool front, double flux_lm);
+  int add_camera(luminance_camera c);
   // Builds the Embree BVH and resolves which media each source starts in.
   void commit();
 
@@ -106,6 +113,10 @@ class scene {
   const std::vector<medium>& media() const { return media_; }
   const std::vector<irradiance_plane>& detectors() const { return detectors_; }
   const std::vector<std::unique_ptr<source>>& sources() const { return sources_; }
+  const std::vector<luminance_camera>& cameras() const { return cameras_; }
+  // Axis-aligned bounds of all geometry (mm) and the total area of object surfaces (mm^2).
+  Eigen::AlignedBox3d bounds() const { return bounds_; }
+  double object_area_mm2() const { return object_area_; }
   const media_stack& source_media(size_t i) const { return source_media_[i]; }
   size_t triangle_count() const;
   double total_flux_lm() const;
@@ -134,6 +145,9 @@ class scene {
   std::vector<irradiance_plane> detectors_;
   std::vector<std::unique_ptr<source>> sources_;
   std::vector<media_stack> source_media_;
+  std::vector<luminance_camera> cameras_;
+  Eigen::AlignedBox3d bounds_;
+  double object_area_ = 0.0;
   std::vector<geometry_record> geometries_;  // indexed by Embree geomID
 };
 

@@ -64,4 +64,29 @@ triangle_mesh make_disc(const vec3& c, const vec3& normal, double r, int n) {
   return m;
 }
 
+triangle_mesh make_sphere(const vec3& c, double r, int n) {
+  triangle_mesh m;
+  const int rings = std::max(2, n / 2);
+  const size_t south = m.add_vertex(c - vec3(0, 0, r));
+  for (int i = 1; i < rings; ++i) {
+    const double theta = pi * i / rings;  // from the south pole
+    for (int j = 0; j < n; ++j) {
+      const double phi = 2.0 * pi * j / n;
+      m.add_vertex(c + r * vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                                -std::cos(theta)));
+    }
+  }
+  const size_t north = m.add_vertex(c + vec3(0, 0, r));
+  const auto v = [n](int ring, int j) { return size_t(1 + (ring - 1) * n + (j % n)); };
+  for (int j = 0; j < n; ++j) {
+    m.add_triangle(south, v(1, j + 1), v(1, j));
+    m.add_triangle(north, v(rings - 1, j), v(rings - 1, j + 1));
+    for (int i = 1; i + 1 < rings; ++i) {
+      m.add_triangle(v(i, j), v(i, j + 1), v(i + 1, j + 1));
+      m.add_triangle(v(i, j), v(i + 1, j + 1), v(i + 1, j));
+    }
+  }
+  return m;
+}
+
 }  // namespace lg

@@ -16,4 +16,7 @@ triangle_mesh make_rectangle(const vec3& center, const vec3& normal, const vec3&
 // Disc with front side along normal.
 triangle_mesh make_disc(const vec3& center, const vec3& normal, double radius, int segments);
 
+// UV sphere with `segments` around and segments / 2 rings, outward normals; role "surface".
+triangle_mesh make_sphere(const vec3& center, double radius, int segments);
+
 }  // namespace lg

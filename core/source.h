@@ -2,7 +2,9 @@
 // distribution; flux is carried separately (all photons of a run carry the same weight).
 #pragma once
 
+#include <array>
 #include <memory>
+#include <vector>
 #include <string>
 
 #include "core/math.h"
@@ -25,6 +27,15 @@ class source {
   virtual std::string to_string() const = 0;
   double flux_lm() const { return flux_lm_; }
 
+  // Area sources are visible to eye paths: the nearest hit of o + t d on the emitting side
+  // with 0 < t < t_max. Sources that are part of scene geometry (surface emitters) are found
+  // through the scene instead and return false here.
+  virtual bool intersect_emitter(const vec3& o, const vec3& d, double t_max, double& t) const {
+    return false;
+  }
+  // Luminance of the emitting side in cd/m^2 (lm per m^2 per sr); 0 for point and beam sources.
+  virtual double luminance_cd_m2() const { return 0.0; }
+
  private:
   double flux_lm_;
 };
@@ -38,5 +49,11 @@ std::unique_ptr<source> make_lambertian_rect(double flux_lm, const vec3& center,
 std::unique_ptr<source> make_collimated_disc(double flux_lm, const vec3& center,
                                              const vec3& direction, double radius,
                                              double divergence_deg);
+
+// Lambertian emission from triangles of the scene (e.g. the wall of a furnace sphere). Each
+// triangle is (a, b, c); emission leaves on the side of (b - a) x (c - a) when front is true.
+std::unique_ptr<source> make_surface_emitter(double flux_lm,
+                                             std::vector<std::array<vec3, 3>> triangles,
+                                             bool front, std::string name);
 
 }  // namespace lg

@@ -1,5 +1,6 @@
 #include "lightguide/design.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -53,6 +54,13 @@ design load_design_from_text(const std::string& text, const std::string& file,
   const spec_node solver = root.has("solver") ? root.child("solver")
                                               : spec_node(ctx, &empty, json::json_pointer("/solver"));
   solver.require_object();
+  const std::string method = solver.string("method", "sppm");
+  if (method == "sppm")
+    s.method = solver_method::sppm;
+  else if (method == "forward")
+    s.method = solver_method::forward;
+  else
+    solver.fail_key("method", "unknown method '" + method + "' (valid: sppm, forward)");
   s.photons = uint64_t(solver.integer_in("photons", int64_t(s.photons), 1, 1'000'000'000'000));
   s.seed = uint64_t(solver.integer_in("seed", int64_t(s.seed), 0, INT64_MAX));
   s.threads = int(solver.integer_in("threads", s.threads, 0, 1024));
@@ -60,6 +68,37 @@ design load_design_from_text(const std::string& text, const std::string& file,
   s.batches = int(solver.integer_in("batches", s.batches, 2, 1024));
   if (uint64_t(s.batches) > s.photons)
     solver.fail_key("batches", "must not exceed the photon count (" + std::to_string(s.photons) + ")");
+
+  sppm_settings& p = s.sppm;
+  const bool sppm = s.method == solver_method::sppm;
+  const auto sppm_only = [&](const char* key) {
+    if (!sppm && solver.has(key)) solver.fail_key(key, "is an sppm setting; method is '" + method + "'");
+    return sppm;
+  };
+  if (sppm_only("passes")) p.passes = int(solver.integer_in("passes", p.passes, 1, 1'000'000));
+  if (sppm_only("photons_per_pass")) {
+    if (solver.has("photons_per_pass") && solver.has("photons"))
+      solver.fail_key("photons_per_pass", "give photons or photons_per_pass, not both");
+    const int64_t fallback = int64_t((s.photons + uint64_t(p.passes) - 1) / uint64_t(p.passes));
+    p.photons_per_pass = uint64_t(solver.integer_in("photons_per_pass", fallback, 1, 1'000'000'000'000));
+    s.photons = p.photons_per_pass * uint64_t(p.passes);
+  }
+  if (sppm_only("alpha")) p.alpha = solver.number_in("alpha", p.alpha, 0.0, 1.0, true, true);
+  if (sppm_only("alpha_cone")) p.alpha_cone = solver.number_in("alpha_cone", p.alpha_cone, 0.0, 1.0, true, true);
+  if (sppm_only("initial_radius_mm") && solver.has("initial_radius_mm"))
+    p.initial_radius_mm = solver.number_in("initial_radius_mm", std::nullopt, 0.0, HUGE_VAL, true);
+  if (sppm_only("initial_cone_deg") && solver.has("initial_cone_deg"))
+    p.initial_cone_deg = solver.number_in("initial_cone_deg", std::nullopt, 0.0, 90.0, true, true);
+  if (sppm_only("max_specular_depth"))
+    p.max_specular_depth = int(solver.integer_in("max_specular_depth", p.max_specular_depth, 1, 100000));
+  if (sppm_only("time_limit_s")) p.time_limit_s = solver.number_in("time_limit_s", 0.0, 0.0, HUGE_VAL);
+  if (sppm_only("cone_gathering")) p.cone_gathering = solver.boolean("cone_gathering", true);
+  p.seed = s.seed;
+  p.threads = s.threads;
+  p.max_bounces = s.max_bounces;
+  p.batches = s.batches;
+  if (!sppm && !d.scn->cameras().empty())
+    root.fail_key("detectors", "luminance cameras need method 'sppm'");
 
   report_unknown_keys(*ctx);
   d.scn->commit();

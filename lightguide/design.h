@@ -13,22 +13,38 @@
 #include <string>
 
 #include "core/scene.h"
+#include "core/sppm.h"
 #include "lightguide/spec_node.h"
 
 namespace lg {
 
-// Solver keys, with their defaults in one place.
-//   photons      integer  1000000  [1, 1e12]  photons traced
-//   seed         integer  1        >= 0       random seed; same seed, same result
-//   threads      integer  0        [0, 1024]  worker threads, 0 = all cores
-//   max_bounces  integer  10000    >= 1       surface interactions before a photon is terminated
-//   batches      integer  16       [2, 1024]  independent batches for standard errors
+// Solver keys, with their defaults in one place (sppm_settings holds the SPPM ones).
+//   method              string   "sppm"   sppm | forward (histogram photon tracer)
+//   photons             integer  1000000  total photons: forward traces them; sppm splits
+//                                         them over its passes unless photons_per_pass is set
+//   seed                integer  1        >= 0; same spec and seed, same result
+//   threads             integer  0        [0, 1024], 0 = all cores
+//   max_bounces         integer  10000    photon surface interactions before termination
+//   batches             integer  16       [2, 1024] batches for histogram standard errors
+//   passes              integer  32       sppm passes
+//   photons_per_pass    integer  photons / passes
+//   alpha               number   2/3      (0, 1) surface kernel shrink factor
+//   alpha_cone          number   1/2      (0, 1) cone kernel (4-D) shrink factor
+//   initial_radius_mm   number   auto     > 0: from scene area and photons per pass
+//   initial_cone_deg    number   auto     (0, 90): 20 degrees
+//   max_specular_depth  integer  8        >= 1: specular vertices before the cone estimate
+//   time_limit_s        number   0        >= 0, 0 = none: stop after the pass that crosses it
+//   cone_gathering      boolean  true     false drops paths at the depth limit (pbrt-v4 SPPM)
+enum class solver_method { sppm, forward };
+
 struct solver_settings {
+  solver_method method = solver_method::sppm;
   uint64_t photons = 1'000'000;
   uint64_t seed = 1;
   int threads = 0;
   int max_bounces = 10'000;
   int batches = 16;
+  sppm_settings sppm;  // passes, photons_per_pass, kernels, depth, time limit
 };
 
 struct design {

@@ -2,7 +2,7 @@
 // A dielectric material makes the entry a closed solid filled with that medium; other materials
 // act at the surface. Keys common to all types:
 //   id              string    required  unique among geometry and detectors
-//   type            string    required  box | cylinder | rectangle | disc | mesh
+//   type            string    required  box | cylinder | rectangle | disc | sphere | mesh
 //   material        material  required  name from "materials" or an inline material object
 //   role_materials  object    {}        role -> material, overriding "material" for that role
 //
@@ -12,6 +12,8 @@
 //              segments (int, 64, [3, 100000]). Roles: side, base_cap, top_cap
 //   rectangle  center (vec3, mm); normal (vec3); up (vec3, [0,1,0]); size ([w, h], mm)
 //   disc       center (vec3, mm); normal (vec3); radius (mm, > 0); segments (int, 64)
+//   sphere     center (vec3, mm); radius (mm, > 0); segments (int, 48, [8, 100000]) around,
+//              half as many rings
 //   mesh       file (string, relative to the spec); scale (number, 1)
 #include <cmath>
 #include <filesystem>
@@ -65,6 +67,13 @@ const std::vector<std::pair<std::string, shape_factory>>& shape_factories() {
          const double r = n.number_in("radius", std::nullopt, 0.0, HUGE_VAL, true);
          const int seg = int(n.integer_in("segments", 64, 3, 100000));
          return make_disc(c, normal, r, seg);
+       }},
+      {"sphere",
+       [](const spec_node& n) {
+         const vec3 c = n.vector3("center");
+         const double r = n.number_in("radius", std::nullopt, 0.0, HUGE_VAL, true);
+         const int seg = int(n.integer_in("segments", 48, 8, 100000));
+         return make_sphere(c, r, seg);
        }},
       {"mesh",
        [](const spec_node& n) {

@@ -27,6 +27,24 @@ class dielectric final : public material {
             true};
   }
 
+  eye_scatter sample_eye(const interaction& it, pcg32& rng) const override {
+    const double cos_i = std::min(1.0, -it.dir.dot(it.n));
+    double cos_t = 0.0;
+    const double r = fresnel_dielectric(cos_i, it.n1, it.n2, &cos_t);
+    eye_scatter e;
+    e.kind = eye_scatter::specular;
+    if (r >= 1.0 || rng.uniform() < r) {
+      e.dir = reflect(it.dir, it.n).normalized();
+      e.weight = 1.0;  // R, picked with probability R
+    } else {
+      e.dir = refract_direction(it.dir, it.n, it.n1 / it.n2, cos_i, cos_t);
+      e.transmitted = true;
+      // (1 - R) picked with probability 1 - R; radiance scales by (n_eye / n_far)^2 across.
+      e.weight = (it.n1 / it.n2) * (it.n1 / it.n2);
+    }
+    return e;
+  }
+
   bool is_dielectric() const override { return true; }
   double ior() const override { return ior_; }
   double absorption_per_mm() const override { return absorption_; }

@@ -18,6 +18,15 @@ class lambertian final : public material {
     return {scatter_kind::reflected, sample_lambertian_direction(it.n, rng), false};
   }
 
+  eye_scatter sample_eye(const interaction&, pcg32&) const override {
+    eye_scatter e;
+    if (reflectance_ > 0.0) {
+      e.kind = eye_scatter::diffuse;
+      e.weight = reflectance_ * inv_pi;
+    }
+    return e;
+  }
+
   std::string to_string() const override {
     char buf[64];
     std::snprintf(buf, sizeof buf, "lambertian[rho=%g]", reflectance_);

@@ -22,6 +22,20 @@ class mirror final : public material {
     return {scatter_kind::reflected, reflect(it.dir, it.n).normalized(), true};
   }
 
+  eye_scatter sample_eye(const interaction& it, pcg32& rng) const override {
+    eye_scatter e;
+    if (reflectance_ <= 0.0) return e;
+    if (diffuse_fraction_ > 0.0 && (diffuse_fraction_ >= 1.0 || rng.uniform() < diffuse_fraction_)) {
+      e.kind = eye_scatter::diffuse;
+      e.weight = reflectance_ * inv_pi;  // R f_d / pi, picked with probability f_d
+      return e;
+    }
+    e.kind = eye_scatter::specular;
+    e.dir = reflect(it.dir, it.n).normalized();
+    e.weight = reflectance_;  // R (1 - f_d), picked with probability 1 - f_d
+    return e;
+  }
+
   std::string to_string() const override {
     char buf[96];
     std::snprintf(buf, sizeof buf, "mirror[R=%g, diffuse_fraction=%g]", reflectance_,

@@ -21,6 +21,13 @@ class lambertian_disc final : public source {
     return {c_ + f_.s * d.x() + f_.t * d.y(), f_.to_world(sample_cosine_hemisphere(u3, u4)).normalized()};
   }
   vec3 reference_point() const override { return c_; }
+  bool intersect_emitter(const vec3& o, const vec3& d, double t_max, double& t) const override {
+    const double dn = d.dot(f_.n);
+    if (dn >= 0.0) return false;  // only the front side emits (and is seen)
+    t = (c_ - o).dot(f_.n) / dn;
+    return t > 0.0 && t < t_max && (o + t * d - c_).squaredNorm() <= r_ * r_;
+  }
+  double luminance_cd_m2() const override { return flux_lm() / (pi * pi * r_ * r_ * 1e-6); }
   std::string to_string() const override {
     char b[160];
     std::snprintf(b, sizeof b, "lambertian_disc[%g lm, r=%g mm at (%g, %g, %g)]", flux_lm(), r_,
@@ -44,6 +51,15 @@ class lambertian_rect final : public source {
     return {c_ + f_.s * x + f_.t * y, f_.to_world(sample_cosine_hemisphere(u3, u4)).normalized()};
   }
   vec3 reference_point() const override { return c_; }
+  bool intersect_emitter(const vec3& o, const vec3& d, double t_max, double& t) const override {
+    const double dn = d.dot(f_.n);
+    if (dn >= 0.0) return false;
+    t = (c_ - o).dot(f_.n) / dn;
+    if (!(t > 0.0 && t < t_max)) return false;
+    const vec3 q = o + t * d - c_;
+    return std::abs(q.dot(f_.s)) <= 0.5 * w_ && std::abs(q.dot(f_.t)) <= 0.5 * h_;
+  }
+  double luminance_cd_m2() const override { return flux_lm() / (pi * w_ * h_ * 1e-6); }
   std::string to_string() const override {
     char b[160];
     std::snprintf(b, sizeof b, "lambertian_rect[%g lm, %g x %g mm at (%g, %g, %g)]", flux_lm(), w_,

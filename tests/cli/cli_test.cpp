@@ -115,10 +115,8 @@ TEST(cli, one_and_two_threads_give_identical_results) {
   const fs::path a = fresh_dir("t1"), b = fresh_dir("t2");
   ASSERT_EQ(run("run " + spec.string() + " -o " + a.string() + " --photons 30000 --threads 1 -q").code, 0);
   ASSERT_EQ(run("run " + spec.string() + " -o " + b.string() + " --photons 30000 --threads 2 -q").code, 0);
-  json sa = read_json(a / "summary.json"), sb = read_json(b / "summary.json");
-  sa["resolved_spec"]["solver"].erase("threads");
-  sb["resolved_spec"]["solver"].erase("threads");
-  EXPECT_EQ(sa.dump(), sb.dump());
+  // Byte-identical: timings live in timing.json, not in the summary.
+  EXPECT_EQ(read_text(a / "summary.json"), read_text(b / "summary.json"));
   EXPECT_EQ(read_text(a / "exit.csv"), read_text(b / "exit.csv"));
 }
 

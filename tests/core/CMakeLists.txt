@@ -1,6 +1,7 @@
 add_executable(core_tests
   stats.cpp
   sampling_test.cpp
+  sppm_test.cpp
   source_test.cpp
   fresnel_test.cpp
   mesh_test.cpp

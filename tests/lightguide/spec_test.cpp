@@ -44,7 +44,10 @@ TEST(spec, valid_spec_builds_scene_and_resolves_defaults) {
   EXPECT_EQ(d.scn->objects().size(), 2u);
   EXPECT_EQ(d.scn->media().size(), 1u);
   EXPECT_EQ(d.scn->detectors().size(), 1u);
-  EXPECT_EQ(d.solver.photons, 1000u);
+  // SPPM (the default) spreads the photons over 32 passes, rounding up.
+  EXPECT_EQ(d.solver.sppm.passes, 32);
+  EXPECT_EQ(d.solver.sppm.photons_per_pass, 32u);
+  EXPECT_EQ(d.solver.photons, 1024u);
   EXPECT_EQ(d.solver.seed, 3u);
   EXPECT_EQ(d.solver.max_bounces, 10000);
   // Defaults appear in the resolved spec.
@@ -96,8 +99,10 @@ TEST(spec, unknown_type_lists_valid_names) {
   EXPECT_NE(e.find("/materials/silver/type: unknown material type 'chrome'"), std::string::npos) << e;
   EXPECT_NE(e.find("mirror, dielectric, absorber, lambertian"), std::string::npos) << e;
   j = parsed_valid();
-  j["geometry"][0]["type"] = "sphere";
-  EXPECT_NE(error_of(j).find("valid: box, cylinder, rectangle, disc, mesh"), std::string::npos);
+  j["geometry"][0]["type"] = "torus";
+  const std::string g = error_of(j);
+  for (const char* type : {"valid: box", "cylinder", "rectangle", "disc", "sphere", "mesh"})
+    EXPECT_NE(g.find(type), std::string::npos) << g;
   j = parsed_valid();
   j["sources"][0]["type"] = "laser";
   EXPECT_NE(error_of(j).find("/sources/0/type: unknown source type 'laser'"), std::string::npos);

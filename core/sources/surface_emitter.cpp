@@ -1,0 +1,70 @@
+// Surface emitter: Lambertian emission of a given flux spread uniformly over triangles of the
+// scene (spec: {"type": "surface", "geometry": ID, "role": ROLE, "side": ...}). Used for
+// emitting walls such as the furnace spheres of the tests; eye paths see the emission through
+// the scene's surface records.
+#include <algorithm>
+#include <cstdio>
+
+#include "core/sampling.h"
+#include "core/scene.h"
+#include "core/source.h"
+
+namespace lg {
+namespace {
+
+class surface_emitter final : public source {
+ public:
+  surface_emitter(double flux, std::vector<std::array<vec3, 3>> tris, bool front, std::string name)
+      : source(flux), tris_(std::move(tris)), name_(std::move(name)) {
+    double acc = 0.0;
+    for (const auto& t : tris_) {
+      const vec3 n = (t[1] - t[0]).cross(t[2] - t[0]);
+      acc += 0.5 * n.norm();
+      cdf_.push_back(acc);
+      normals_.push_back((front ? 1.0 : -1.0) * n.normalized());
+    }
+    area_ = acc;
+  }
+
+  emission sample(pcg32& rng) const override {
+    const double u = rng.uniform() * area_;
+    const size_t i = std::min<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin(),
+                                      tris_.size() - 1);
+    double b1 = rng.uniform(), b2 = rng.uniform();
+    if (b1 + b2 > 1.0) b1 = 1.0 - b1, b2 = 1.0 - b2;  // fold the square onto the triangle
+    const auto& t = tris_[i];
+    const vec3 p = t[0] + b1 * (t[1] - t[0]) + b2 * (t[2] - t[0]);
+    const double u3 = rng.uniform(), u4 = rng.uniform();
+    const vec3 d = frame(normals_[i]).to_world(sample_cosine_hemisphere(u3, u4)).normalized();
+    return {scene::offset_origin(p, normals_[i], normals_[i]), d};
+  }
+
+  vec3 reference_point() const override {
+    const auto& t = tris_.front();
+    const vec3 c = (t[0] + t[1] + t[2]) / 3.0;
+    return scene::offset_origin(c, normals_.front(), normals_.front());
+  }
+  double luminance_cd_m2() const override { return flux_lm() / (pi * area_ * 1e-6); }
+  std::string to_string() const override {
+    char b[160];
+    std::snprintf(b, sizeof b, "surface_emitter[%g lm over %zu triangles of %s, %g mm^2]",
+                  flux_lm(), tris_.size(), name_.c_str(), area_);
+    return b;
+  }
+
+ private:
+  std::vector<std::array<vec3, 3>> tris_;
+  std::vector<vec3> normals_;
+  std::vector<double> cdf_;
+  double area_ = 0.0;
+  std::string name_;
+};
+
+}  // namespace
+
+std::unique_ptr<source> make_surface_emitter(double flux, std::vector<std::array<vec3, 3>> tris,
+                                             bool front, std::string name) {
+  return std::make_unique<surface_emitter>(flux, std::move(tris), front, std::move(name));
+}
+
+}  // namespace lg

@@ -1,0 +1,401 @@
+// SPPM with the specular depth limit and cone gathering, against closed-form luminance and
+// irradiance. Per-pixel errors come from the spread of independent passes; each test uses a
+// Bonferroni bound over its comparisons (tests/core/stats.h), with Student-t allowance for the
+// error estimated from the passes themselves.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <numeric>
+#include <set>
+
+#include "core/shapes.h"
+#include "core/sppm.h"
+#include "tests/core/stats.h"
+
+namespace lg {
+namespace {
+
+// Bonferroni bound for m comparisons whose errors are estimated from `passes` samples: the
+// normal quantile widened by the t(passes-1) tail (Cornish-Fisher first term).
+double t_bound(int m, int passes) {
+  const double z = test::z_bound(m);
+  const double nu = std::max(1, passes - 1);
+  return z + (z * z * z + z) / (4.0 * nu);
+}
+
+sppm_settings base_settings(int passes, uint64_t photons_per_pass) {
+  sppm_settings st;
+  st.passes = passes;
+  st.photons_per_pass = photons_per_pass;
+  st.seed = test::test_seed();
+  st.threads = 2;
+  return st;
+}
+
+luminance_camera make_camera(const vec3& pos, const vec3& at, const vec3& up, double fov, int w,
+                             int h) {
+  luminance_camera c;
+  c.id = "cam";
+  c.position = pos;
+  c.look_at = at;
+  c.up = up;
+  c.fov_deg = fov;
+  c.width = w;
+  c.height = h;
+  return c;
+}
+
+int add_open_surface(scene& s, const std::string& id, triangle_mesh m, int material) {
+  scene_object o;
+  o.id = id;
+  o.role_material.assign(m.roles.size(), material);
+  o.mesh = std::move(m);
+  return s.add_object(std::move(o));
+}
+
+// Checks each pixel against its expected value within the pass-spread error.
+void expect_pixels(const sppm_image& img, const std::vector<double>& expected,
+                   const std::vector<bool>& use, int passes, const std::string& what) {
+  int m = 0;
+  for (bool u : use) m += u;
+  ASSERT_GT(m, 0);
+  const double bound = t_bound(m, passes);
+  double worst = 0.0, rel = 0.0, rel_var = 0.0;
+  for (size_t k = 0; k < img.value.size(); ++k) {
+    if (!use[k]) continue;
+    const double err = img.stderr_[k];
+    rel += (img.value[k] / expected[k] - 1.0) / m;
+    rel_var += std::pow(err / expected[k], 2) / (double(m) * m);
+    const double z = (img.value[k] - expected[k]) / std::max(err, 1e-12 * expected[k]);
+    worst = std::max(worst, std::abs(z));
+    EXPECT_LE(std::abs(z), bound) << what << " pixel " << k << ": " << img.value[k] << " vs "
+                                  << expected[k] << " +- " << err;
+  }
+  std::printf("  %s: %d pixels, worst deviation %.2f sigma (bound %.2f), mean relative "
+              "deviation %+.4f +- %.4f\n", what.c_str(), m, worst, bound, rel, std::sqrt(rel_var));
+}
+
+// --- Direct view and a plane mirror -----------------------------------------------------------
+
+TEST(sppm, camera_sees_lambertian_emitter_as_m_over_pi) {
+  scene s;
+  const double flux = 1000.0, side = 100.0;
+  s.add_source(make_lambertian_rect(flux, vec3::Zero(), vec3::UnitZ(), vec3::UnitY(), side, side));
+  s.add_camera(make_camera({0, 0, 100}, vec3::Zero(), vec3::UnitY(), 20.0, 8, 8));
+  s.commit();
+  const sppm_result r = run_sppm(s, base_settings(4, 1000));
+  const double expected = flux / (side * side * 1e-6) / pi;  // M / pi in cd/m^2
+  for (double v : r.cameras[0].value) EXPECT_NEAR(v, expected, 1e-9 * expected);
+}
+
+TEST(sppm, plane_mirror_seen_through_the_cone_estimator_gives_r_m_over_pi) {
+  // Emitter facing down at z = 100, mirror at z = 0, camera between them looking down. With
+  // D = 1 every eye path ends at the mirror, so only cone gathering sees the emitter.
+  scene s;
+  const double flux = 1000.0, side = 400.0, R = 0.9;
+  const int mirror = s.add_material("mirror", make_mirror(R, 0.0));
+  add_open_surface(s, "mirror", make_rectangle(vec3::Zero(), vec3::UnitZ(), vec3::UnitY(), 600, 600),
+                   mirror);
+  s.add_source(make_lambertian_rect(flux, {0, 0, 100}, -vec3::UnitZ(), vec3::UnitY(), side, side));
+  s.add_camera(make_camera({0, 0, 50}, vec3::Zero(), vec3::UnitY(), 20.0, 6, 6));
+  s.commit();
+  sppm_settings st = base_settings(24, 40000);
+  st.max_specular_depth = 1;
+  const sppm_result r = run_sppm(s, st);
+  const double m_over_pi = flux / (side * side * 1e-6) / pi;
+  const size_t n = r.cameras[0].value.size();
+  expect_pixels(r.cameras[0], std::vector<double>(n, R * m_over_pi), std::vector<bool>(n, true),
+                st.passes, "mirror R M/pi");
+}
+
+// --- Square mirror tube: each pixel sees R^n M / pi after n reflections ----------------------
+
+struct square_tube {
+  double w = 40.0, len = 120.0, R = 0.9, flux = 100.0;
+  vec3 camera{0.0, 0.0, 0.01};
+
+  // Reflections of the straight (unfolded) ray from p along d before it reaches z = len.
+  int crossings(const vec3& p, const vec3& d) const {
+    const double t = (len - p.z()) / d.z();
+    const auto count = [&](double a, double b) {
+      return int(std::abs(std::floor((b + 0.5 * w) / w) - std::floor((a + 0.5 * w) / w)));
+    };
+    return count(p.x(), p.x() + t * d.x()) + count(p.y(), p.y() + t * d.y());
+  }
+  // Point of the k-th reflection (1-based) on the unfolded ray, or nothing if fewer.
+  bool reflection_point(const vec3& p, const vec3& d, int k, vec3& out, int& wall_axis) const {
+    std::vector<std::pair<double, int>> ts;
+    for (int axis = 0; axis < 2; ++axis) {
+      if (d[axis] == 0.0) continue;
+      const double step = d[axis] > 0 ? 1.0 : -1.0;
+      for (double plane = (std::floor((p[axis] + 0.5 * w) / w) + (step > 0 ? 1 : 0) - 0.5) * w;;
+           plane += step * w) {
+        const double t = (plane - p[axis]) / d[axis];
+        if (p.z() + t * d.z() >= len) break;
+        ts.push_back({t, axis});
+      }
+    }
+    if (int(ts.size()) < k) return false;
+    std::sort(ts.begin(), ts.end());
+    out = p + ts[size_t(k - 1)].first * d;
+    wall_axis = ts[size_t(k - 1)].second;
+    return true;
+  }
+};
+
+TEST(sppm, square_mirror_tube_pixels_see_r_to_the_n) {
+  const square_tube tube;
+  scene s;
+  const int mirror = s.add_material("mirror", make_mirror(tube.R, 0.0));
+  const double hw = 0.5 * tube.w, zc = 0.5 * tube.len;
+  add_open_surface(s, "x+", make_rectangle({hw, 0, zc}, -vec3::UnitX(), vec3::UnitZ(), tube.w, tube.len), mirror);
+  add_open_surface(s, "x-", make_rectangle({-hw, 0, zc}, vec3::UnitX(), vec3::UnitZ(), tube.w, tube.len), mirror);
+  add_open_surface(s, "y+", make_rectangle({0, hw, zc}, -vec3::UnitY(), vec3::UnitZ(), tube.w, tube.len), mirror);
+  add_open_surface(s, "y-", make_rectangle({0, -hw, zc}, vec3::UnitY(), vec3::UnitZ(), tube.w, tube.len), mirror);
+  s.add_source(make_lambertian_rect(tube.flux, {0, 0, tube.len - 1e-3}, -vec3::UnitZ(),
+                                    vec3::UnitY(), tube.w, tube.w));
+  const luminance_camera cam = make_camera(tube.camera, {0, 0, tube.len}, vec3::UnitY(), 80.0, 24, 24);
+  s.add_camera(cam);
+  s.commit();
+
+  sppm_settings st = base_settings(16, 400000);
+  st.max_specular_depth = 2;
+  st.initial_radius_mm = 3.0;
+  st.initial_cone_deg = 3.0;
+  const sppm_result on = run_sppm(s, st);
+  sppm_settings st_off = st;  // without cones only direct emission remains: few photons do
+  st_off.cone_gathering = false;
+  st_off.passes = 2;
+  st_off.photons_per_pass = 1000;
+  const sppm_result off = run_sppm(s, st_off);
+
+  // Expected value per pixel: average of R^n over sub-pixel rays. A pixel is tested when its
+  // sub-pixel rays all make the same number of reflections n and, for n >= D, every direction
+  // and position within the initial kernels at the D-th reflection leads to the same n, so the
+  // (shrinking) kernel cannot mix in neighbouring n. Pixels with n < D see the emitter directly.
+  const double m_over_pi = tube.flux / (tube.w * tube.w * 1e-6) / pi;
+  std::vector<double> expected(size_t(cam.pixel_count())), expected_off(expected.size());
+  std::vector<bool> clean(expected.size(), false);
+  pcg32 rng(1, 2);
+  int with_cone = 0;
+  for (int k = 0; k < cam.pixel_count(); ++k) {
+    std::set<int> ns;
+    for (int j = 0; j < 64; ++j) {
+      const vec3 d = cam.ray_direction(k % cam.width + rng.uniform(), k / cam.width + rng.uniform());
+      ns.insert(tube.crossings(cam.position, d));
+    }
+    const vec3 dc = cam.ray_direction(k % cam.width + 0.5, k / cam.width + 0.5);
+    const int n = *ns.begin();
+    bool ok = ns.size() == 1;
+    if (ok && n >= st.max_specular_depth) {
+      vec3 p;
+      int axis = 0;
+      ok = tube.reflection_point(cam.position, dc, st.max_specular_depth, p, axis);
+      const frame f(dc);
+      const vec3 along = vec3::UnitZ(), across = axis == 0 ? vec3::UnitY() : vec3::UnitX();
+      for (int j = 0; ok && j < 64; ++j) {
+        const double phi = 2.0 * pi * j / 64.0;
+        const double th = deg_to_rad(st.initial_cone_deg) * (j % 2 ? 1.0 : 0.5);
+        const vec3 d = f.to_world(vec3(std::sin(th) * std::cos(phi), std::sin(th) * std::sin(phi), std::cos(th)));
+        const vec3 shift = st.initial_radius_mm * (along * std::cos(phi) + across * std::sin(phi));
+        for (const vec3& q : {vec3(p + 1e-9 * d), vec3(p + shift + 1e-9 * d)})
+          ok = ok && st.max_specular_depth + tube.crossings(q, d) == n;
+      }
+      with_cone += ok;
+    }
+    clean[size_t(k)] = ok;
+    expected[size_t(k)] = std::pow(tube.R, n) * m_over_pi;
+    expected_off[size_t(k)] = n < st.max_specular_depth ? expected[size_t(k)] : 0.0;
+  }
+  ASSERT_GT(with_cone, 20) << "too few pixels rely on the cone estimator";
+  expect_pixels(on.cameras[0], expected, clean, st.passes, "tube R^n M/pi");
+
+  // Without cone gathering the light of every path longer than D is lost (pbrt-v4 SPPM): the
+  // test measures how much of the image's light that is.
+  double sum_on = 0.0, sum_off = 0.0, sum_exp = 0.0;
+  for (size_t k = 0; k < expected.size(); ++k) {
+    sum_on += on.cameras[0].value[k];
+    sum_off += off.cameras[0].value[k];
+    sum_exp += expected[k];
+    if (clean[k]) EXPECT_NEAR(off.cameras[0].value[k], expected_off[k], 1e-9 * expected[k]);
+  }
+  const double lost = 1.0 - sum_off / sum_on;
+  std::printf("  cone gathering off loses %.1f%% of the image's luminance (D = %d); with cones the "
+              "image holds %.3f of the exact total (mixed pixels included)\n", 100.0 * lost,
+              st.max_specular_depth, sum_on / sum_exp);
+  ::testing::Test::RecordProperty("cone_off_energy_loss", std::to_string(lost));
+  // The exact loss: light of the paths with n >= D, which cone gathering recovers.
+  double exact_lost = 0.0;
+  for (size_t k = 0; k < expected.size(); ++k) exact_lost += expected[k] - expected_off[k];
+  std::printf("  exact share of the image carried by paths with n >= D: %.3f\n", exact_lost / sum_exp);
+  EXPECT_GT(lost, 0.0);  // per-pixel exactness of the loss is checked above
+}
+
+// --- Closed furnaces ----------------------------------------------------------------------------
+
+struct furnace {
+  scene s;
+  double m_over_pi = 0.0;
+};
+
+// Sphere of radius 100 mm emitting `flux` inward with the given wall material; camera at the
+// centre. In any closed cavity with uniform emission and uniform walls the radiance is uniform.
+void make_furnace(furnace& f, std::unique_ptr<material> wall, double flux) {
+  const int m = f.s.add_material("wall", std::move(wall));
+  triangle_mesh sphere = make_sphere(vec3::Zero(), 100.0, 48);
+  const double area = surface_area(sphere);
+  const int obj = add_open_surface(f.s, "sphere", std::move(sphere), m);
+  f.s.add_surface_emitter(obj, -1, false, flux);  // outward winding: back = inside
+  f.s.add_camera(make_camera(vec3::Zero(), {1, 0.3, 0.2}, vec3::UnitZ(), 60.0, 6, 6));
+  f.s.commit();
+  f.m_over_pi = flux / (area * 1e-6) / pi;
+}
+
+TEST(sppm, diffuse_furnace_gives_le_over_one_minus_albedo) {
+  const double a = 0.5;
+  furnace f;
+  make_furnace(f, make_lambertian(a), 100.0);
+  const sppm_settings st = base_settings(16, 50000);
+  const sppm_result r = run_sppm(f.s, st);
+  const size_t n = r.cameras[0].value.size();
+  expect_pixels(r.cameras[0], std::vector<double>(n, f.m_over_pi / (1.0 - a)),
+                std::vector<bool>(n, true), st.passes, "diffuse furnace");
+}
+
+TEST(sppm, mirror_furnace_gives_le_over_one_minus_r) {
+  const double R = 0.8;
+  furnace f;
+  make_furnace(f, make_mirror(R, 0.0), 100.0);
+  sppm_settings st = base_settings(16, 50000);
+  st.max_specular_depth = 4;  // eye paths would make about 1/(1-R) = 5 bounces
+  const sppm_result r = run_sppm(f.s, st);
+  const size_t n = r.cameras[0].value.size();
+  expect_pixels(r.cameras[0], std::vector<double>(n, f.m_over_pi / (1.0 - R)),
+                std::vector<bool>(n, true), st.passes, "mirror furnace");
+}
+
+// --- Convergence rates ------------------------------------------------------------------------
+
+// Log-log slope of RMSE against passes over several seeds, with its standard error from the
+// spread of the per-seed slopes.
+void convergence_slope(furnace& f, double exact, sppm_settings st, double expected_slope,
+                       const char* what) {
+  const std::vector<int> passes = {8, 16, 32, 64, 128};
+  const int seeds = 6;
+  std::vector<double> slopes;
+  std::vector<double> pooled(passes.size(), 0.0);
+  for (int seed = 0; seed < seeds; ++seed) {
+    std::vector<double> x, y;
+    for (size_t i = 0; i < passes.size(); ++i) {
+      st.passes = passes[i];
+      st.seed = test::test_seed() + 1000 * uint64_t(seed) + uint64_t(i);
+      const sppm_result r = run_sppm(f.s, st);
+      double mse = 0.0;
+      for (double v : r.cameras[0].value) mse += (v - exact) * (v - exact);
+      mse /= double(r.cameras[0].value.size());
+      pooled[i] += mse / seeds;
+      x.push_back(std::log(double(passes[i])));
+      y.push_back(0.5 * std::log(mse));
+    }
+    const double mx = std::accumulate(x.begin(), x.end(), 0.0) / x.size();
+    const double my = std::accumulate(y.begin(), y.end(), 0.0) / y.size();
+    double sxy = 0.0, sxx = 0.0;
+    for (size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+    slopes.push_back(sxy / sxx);
+  }
+  const double mean = std::accumulate(slopes.begin(), slopes.end(), 0.0) / seeds;
+  double var = 0.0;
+  for (double s : slopes) var += (s - mean) * (s - mean);
+  const double se = std::sqrt(var / (seeds - 1) / seeds);
+  std::printf("  %s: RMSE slope %.3f +- %.3f (expected %.3f); RMSE", what, mean, se, expected_slope);
+  for (size_t i = 0; i < passes.size(); ++i) std::printf(" %d:%.4g", passes[i], std::sqrt(pooled[i]) / exact);
+  std::printf(" (relative)\n");
+  ::testing::Test::RecordProperty(std::string(what) + "_slope", std::to_string(mean));
+  // The asymptotic rate holds once kernels have shrunk for a few passes: allow the per-seed
+  // spread (t bound, 5 dof) plus 0.05 for the pre-asymptotic passes included in the fit.
+  EXPECT_NEAR(mean, expected_slope, t_bound(1, seeds) * se + 0.05) << what;
+}
+
+TEST(sppm, surface_kernel_rmse_falls_as_passes_to_minus_one_third) {
+  const double a = 0.5;
+  furnace f;
+  make_furnace(f, make_lambertian(a), 100.0);
+  sppm_settings st = base_settings(8, 2000);
+  convergence_slope(f, f.m_over_pi / (1.0 - a), st, -1.0 / 3.0, "surface");
+}
+
+TEST(sppm, cone_kernel_rmse_falls_as_passes_to_minus_one_quarter) {
+  const double R = 0.5;
+  furnace f;
+  make_furnace(f, make_mirror(R, 0.0), 100.0);
+  sppm_settings st = base_settings(8, 2000);
+  st.max_specular_depth = 1;
+  convergence_slope(f, f.m_over_pi / (1.0 - R), st, -0.25, "cone");
+}
+
+// --- Detectors: SPPM irradiance against the histogram of the same photons -------------------
+
+TEST(sppm, detector_irradiance_agrees_with_histogram) {
+  scene s;
+  irradiance_plane d;
+  d.id = "floor";
+  d.width = d.height = 400.0;
+  d.nx = d.ny = 8;
+  s.add_detector(d);
+  s.add_source(make_point_source(1000.0, {0, 0, 100}));
+  s.commit();
+  const sppm_settings st = base_settings(32, 50000);
+  const sppm_result r = run_sppm(s, st);
+  const trace_result& h = r.photons;
+  const double w = h.photon_flux_lm, lux = 1e6 / d.cell_area_mm2();
+  const int cells = d.cell_count();
+  const double bound = t_bound(cells + 1, st.passes);
+  double worst = 0.0;
+  for (int k = 0; k < cells; ++k) {
+    // Histogram cell value and its binomial error; SPPM's from the pass spread.
+    const double p = double(h.detectors[0].cell_total(k)) / double(h.ledger.emitted);
+    const double hist = p * s.total_flux_lm() * lux;
+    const double hist_err = test::binomial_sigma(p, h.ledger.emitted) * s.total_flux_lm() * lux;
+    const double err = std::hypot(hist_err, r.detectors[0].stderr_[k]);
+    const double z = (r.detectors[0].value[k] - hist) / err;
+    worst = std::max(worst, std::abs(z));
+    EXPECT_LE(std::abs(z), bound) << "cell " << k << ": sppm " << r.detectors[0].value[k]
+                                  << " histogram " << hist << " +- " << err;
+  }
+  const double hist_flux = double(h.detectors[0].total()) * w;
+  const double flux_err = std::hypot(r.detector_flux_stderr_lm[0],
+      test::binomial_sigma(hist_flux / s.total_flux_lm(), h.ledger.emitted) * s.total_flux_lm());
+  EXPECT_LE(std::abs(r.detector_flux_lm[0] - hist_flux), bound * flux_err);
+  std::printf("  detector: worst cell %.2f sigma; flux sppm %.4f vs histogram %.4f lm\n", worst,
+              r.detector_flux_lm[0], hist_flux);
+  EXPECT_TRUE(h.ledger.closes());
+}
+
+TEST(sppm, results_do_not_depend_on_thread_count) {
+  furnace f;
+  make_furnace(f, make_mirror(0.7, 0.2), 100.0);
+  sppm_settings st = base_settings(4, 5000);
+  st.max_specular_depth = 3;
+  st.threads = 1;
+  const sppm_result a = run_sppm(f.s, st);
+  st.threads = 2;
+  const sppm_result b = run_sppm(f.s, st);
+  EXPECT_EQ(a.cameras[0].value, b.cameras[0].value);
+  EXPECT_EQ(a.cameras[0].stderr_, b.cameras[0].stderr_);
+  EXPECT_EQ(a.photons.ledger.emitted, b.photons.ledger.emitted);
+  EXPECT_EQ(a.photons.ledger.absorbed_surface, b.photons.ledger.absorbed_surface);
+}
+
+TEST(sppm, disc_rect_overlap_matches_closed_forms) {
+  EXPECT_NEAR(disc_rect_overlap(0, 0, 1, -5, 5, -5, 5), pi, 1e-12);
+  EXPECT_NEAR(disc_rect_overlap(0, 0, 1, 0, 5, -5, 5), 0.5 * pi, 1e-6);   // half disc
+  EXPECT_NEAR(disc_rect_overlap(0, 0, 1, 0, 5, 0, 5), 0.25 * pi, 1e-6);   // quarter disc
+  EXPECT_NEAR(disc_rect_overlap(0, 0, 2, -1, 1, -1, 1), 4.0, 1e-6);       // square inside disc
+  // Circular segment: disc cut by the line x = 0.5.
+  const double seg = std::acos(0.5) - 0.5 * std::sqrt(0.75);
+  EXPECT_NEAR(disc_rect_overlap(0, 0, 1, 0.5, 5, -5, 5), seg, 1e-6);
+  EXPECT_EQ(disc_rect_overlap(0, 0, 1, 2, 3, -5, 5), 0.0);
+}
+
+}  // namespace
+}  // namespace lg
