@@ -1,6 +1,7 @@
 // The lightguide command: a JSON design spec in, a results directory out.
 //   lightguide run SPEC -o DIR [--photons N] [--seed S] [--threads T] [--quiet]
 //   lightguide validate SPEC
+//   lightguide mesh SPEC -o FILE [--detectors]   (cli/mesh_command.cpp)
 // Exit codes: 0 success, 1 runtime failure, 2 bad spec or bad arguments.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <iostream>
 
 #include "analysis/results.h"
+#include "cli/mesh_command.h"
 #include "cli/progress_bar.h"
 #include "lightguide/design.h"
 
@@ -123,6 +125,7 @@ int main(int argc, char** argv) {
 
   auto* validate = app.add_subcommand("validate", "check a design spec without running it");
   validate->add_option("spec", spec, "design spec (JSON)")->required();
+  const lg::mesh_subcommand mesh = lg::add_mesh_command(app);
 
   try {
     app.parse(argc, argv);
@@ -133,6 +136,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) return run_command(spec, out, photons, seed, threads, quiet);
+    if (mesh.app->parsed()) return mesh.run();
     return validate_command(spec);
   } catch (const lg::spec_error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

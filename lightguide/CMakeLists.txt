@@ -1,5 +1,11 @@
 add_library(lightguide_spec
   design.cpp
+  generators/generated_objects.cpp
+  generators/hollow_mirror_tube.cpp
+  generators/parabolic_reflector.cpp
+  generators/perforated_solid_guide.cpp
+  generators/prism_film_pipe.cpp
+  mesh_cgal.cpp
   mesh_io.cpp
   spec_detectors.cpp
   spec_geometry.cpp

@@ -47,30 +47,46 @@ triangle_mesh read_mesh_file(const std::string& path) {
 }
 
 void write_mesh_file(const std::string& path, const triangle_mesh& m) {
+  write_mesh_file(path, std::vector<named_mesh>{{"", &m}});
+}
+
+void write_mesh_file(const std::string& path, const std::vector<named_mesh>& parts) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".obj") {
     // Hand-written so that each role becomes its own group, which CGAL's writer cannot do.
     std::ofstream out(path);
     if (!out) throw mesh_io_error(path + ": cannot open for writing");
     out.precision(9);
-    for (const vec3& p : m.positions) out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-    for (size_t r = 0; r < m.roles.size(); ++r) {
-      out << "g " << m.roles[r] << '\n';
-      for (size_t f = 0; f < m.triangles.size(); ++f)
-        if (m.face_role[f] == r) {
+    for (const auto& part : parts)
+      for (const vec3& p : part.mesh->positions) out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    size_t base = 1;  // OBJ indices start at 1
+    for (const auto& part : parts) {
+      const triangle_mesh& m = *part.mesh;
+      for (size_t r = 0; r < m.roles.size(); ++r) {
+        bool any = false;
+        for (size_t f = 0; f < m.triangles.size(); ++f) {
+          if (m.face_role[f] != r) continue;
+          if (!any) out << "g " << (part.name.empty() ? m.roles[r] : part.name + "/" + m.roles[r]) << '\n';
+          any = true;
           const auto& t = m.triangles[f];
-          out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+          out << "f " << t[0] + base << ' ' << t[1] + base << ' ' << t[2] + base << '\n';
         }
+      }
+      base += m.positions.size();
     }
     if (!out) throw mesh_io_error(path + ": write failed");
     return;
   }
+  if (ext != ".ply" && ext != ".stl") throw mesh_io_error(path + ": unsupported mesh format (use .obj, .ply or .stl)");
   std::vector<kernel::Point_3> points;
-  for (const vec3& p : m.positions) points.emplace_back(p.x(), p.y(), p.z());
   std::vector<std::vector<std::size_t>> polygons;
-  for (const auto& t : m.triangles) polygons.push_back({t[0], t[1], t[2]});
+  for (const auto& part : parts) {
+    const size_t base = points.size();
+    for (const vec3& p : part.mesh->positions) points.emplace_back(p.x(), p.y(), p.z());
+    for (const auto& t : part.mesh->triangles) polygons.push_back({base + t[0], base + t[1], base + t[2]});
+  }
   if (!CGAL::IO::write_polygon_soup(path, points, polygons))
-    throw mesh_io_error(path + ": cannot write mesh (use .obj, .ply or .stl)");
+    throw mesh_io_error(path + ": cannot write mesh");
 }
 
 }  // namespace lg

@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/mesh.h"
 
@@ -16,7 +17,15 @@ class mesh_io_error : public std::runtime_error {
 // Polygons are fan-triangulated; duplicate points (STL stores each triangle's own) are merged.
 // Throws mesh_io_error naming the file on failure.
 triangle_mesh read_mesh_file(const std::string& path);
-// Writes one group per role for OBJ; PLY and STL get plain triangles.
+// Writes one group per (non-empty) role for OBJ; PLY and STL get plain triangles.
 void write_mesh_file(const std::string& path, const triangle_mesh& m);
+
+struct named_mesh {
+  std::string name;  // e.g. a geometry id
+  const triangle_mesh* mesh;
+};
+// Several meshes in one file (.obj, .ply or .stl, by extension). OBJ gets one group "name/role"
+// per mesh and role (empty roles are left out); PLY and STL get the merged triangles.
+void write_mesh_file(const std::string& path, const std::vector<named_mesh>& parts);
 
 }  // namespace lg

@@ -15,18 +15,22 @@
 //   sphere     center (vec3, mm); radius (mm, > 0); segments (int, 48, [8, 100000]) around,
 //              half as many rings
 //   mesh       file (string, relative to the spec); scale (number, 1)
+// Generators (keys at the top of lightguide/generators/*.cpp): hollow_mirror_tube,
+// prism_film_pipe, perforated_solid_guide, parabolic_reflector.
 #include <cmath>
 #include <filesystem>
 #include <functional>
 
 #include "core/shapes.h"
+#include "lightguide/generators.h"
 #include "lightguide/mesh_io.h"
 #include "lightguide/spec_build.h"
 
 namespace lg {
 namespace {
 
-using shape_factory = std::function<triangle_mesh(const spec_node&)>;
+// Plain shapes return a triangle_mesh (converted to a one-part generated_geometry).
+using shape_factory = std::function<generated_geometry(const spec_node&)>;
 
 vec3 read_up(const spec_node& n, const vec3& normal) {
   const vec3 up = n.direction("up", vec3::UnitY());
@@ -90,11 +94,15 @@ const std::vector<std::pair<std::string, shape_factory>>& shape_factories() {
          for (vec3& v : m.positions) v *= scale;
          return m;
        }},
+      {"hollow_mirror_tube", create_hollow_mirror_tube},
+      {"prism_film_pipe", create_prism_film_pipe},
+      {"perforated_solid_guide", create_perforated_solid_guide},
+      {"parabolic_reflector", create_parabolic_reflector},
   };
   return table;
 }
 
-triangle_mesh create_shape(const spec_node& n, const std::string& type) {
+generated_geometry create_shape(const spec_node& n, const std::string& type) {
   std::string valid;
   for (const auto& [name, make] : shape_factories()) {
     if (name == type) return make(n);
@@ -117,9 +125,11 @@ void read_geometry_entry(const spec_node& entry, build_state& st) {
   entry.require_object();
   const std::string id = read_unique_id(entry, st);
   const std::string type = entry.string("type");
+  generated_geometry shape = create_shape(entry, type);
+  if (!shape.plain) return add_generated_geometry(entry, id, type, std::move(shape), st);
   scene_object obj;
   obj.id = id;
-  obj.mesh = create_shape(entry, type);
+  obj.mesh = std::move(shape.parts.front().mesh);
   const int mat = read_material_ref(entry, "material", st, id + "/material");
   obj.role_material.assign(obj.mesh.roles.size(), mat);
   if (entry.has("role_materials")) {

@@ -1,7 +1,10 @@
 include(GoogleTest)
 add_executable(lightguide_tests
   spec_test.cpp
+  generator_geometry_test.cpp
+  hollow_tube_transmission_test.cpp
 )
+target_include_directories(lightguide_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lightguide_tests PRIVATE lightguide_spec GTest::gtest_main)
 target_compile_options(lightguide_tests PRIVATE -Wno-array-bounds)
 gtest_discover_tests(lightguide_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,334 @@
+// perforated_solid_guide: a solid dielectric bar (rectangular) or rod (round) with cylindrical
+// blind or through holes drilled into one face, cut by CGAL corefinement booleans. Light fed
+// into the entrance face travels by TIR and is scattered out where it meets the holes: an LED
+// bar or a light line. Roles survive the boolean (see mesh_cgal.cpp).
+//
+//   key             type     default  unit / range    meaning
+//   material        material -        dielectric      the guide (PMMA, PC)
+//   shape           string   "bar"    bar | rod
+//   width           number   10       mm, > 0         bar: along local x
+//   thickness       number   5        mm, > 0         bar: along local y (up)
+//   radius          number   5        mm, > 0         rod
+//   segments        integer  64       [8, 100000]     rod: sides of the polygon
+//   length          number   -        mm, > 0         along the axis
+//   origin, axis, up vec3    [0,0,0], [0,0,1], [0,1,0]  entrance face centre, length axis, local y
+//   holes           object   -        required:
+//     face          string   "back"   bar: back (-y) | front (+y) | left (-x) | right (+x)
+//     azimuth_deg   number   270      rod: drilled side, from local x towards y (270: -y)
+//     offset        number   0        mm              hole axes' offset across the face from its
+//                                                     centre line (bar: along x or y; rod: tangential)
+//     diameter      number   -        mm, > 0         (default for the positions list)
+//     depth         number   -        mm, > 0         blind holes: from the face (rod: from the flat
+//                                                     facet the hole is centred on); not with through
+//     through       boolean  false                    holes through the whole guide
+//     segments      integer  32       [6, 1024]       sides of each hole
+//     distribution  string   uniform  uniform | linear | exponential | list
+//     count         integer  -        [1, 100000]     uniform (or pitch), linear, exponential
+//     pitch         number   -        mm, > 0         uniform: spacing instead of count, pattern centred
+//     start, end    number   0, length mm             the zone along the guide that holds the holes
+//     density_ratio number   4        > 0             linear/exponential: holes per mm at end over at
+//                                                     start (a gradient that evens out the output)
+//     positions     array    -                        list: [{"z": mm, "diameter": mm, "depth": mm}]
+//   back_reflector  object   absent   {"material": M, "gap": 0.5 mm}: a rectangle parallel to the
+//                                     drilled face (rod: a 2 r wide plane), gap outside it
+//   end_mirror      object   absent   {"material": M, "gap": 0.1 mm}: a rectangle (rod: disc) over
+//                                     the end face, gap beyond it. For a coated end use
+//                                     role_materials {"end_face": M} instead.
+//
+// A density gradient places hole k at F^-1((k + 1/2) / count), F the cumulative density over
+// [start, end]. Holes must keep 0.01 mm of material between each other and to the faces.
+// Roles: bar: entrance_face (z = 0), end_face, front_face (+y), back_face (-y), side_faces (+-x);
+// rod: entrance_face, end_face, side; both: hole_walls, hole_bottoms (blind holes). The resolved
+// spec lists the holes under derived.holes.
+//
+// {"id": "bar", "type": "perforated_solid_guide", "material": "pmma", "width": 12,
+//  "thickness": 6, "length": 300, "holes": {"diameter": 3, "depth": 2, "count": 20,
+//  "distribution": "linear", "density_ratio": 3}, "back_reflector": {"material": "white"}}
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/shapes.h"
+#include "lightguide/generators.h"
+#include "lightguide/mesh_cgal.h"
+
+namespace lg {
+namespace {
+
+constexpr double min_wall = 0.01;  // mm of material kept between holes and faces
+
+// Removes roles no face uses (e.g. the tool caps outside the guide).
+void drop_empty_roles(triangle_mesh& m) {
+  std::vector<int> used(m.roles.size(), 0), remap(m.roles.size(), -1);
+  for (uint16_t r : m.face_role) used[r] = 1;
+  std::vector<std::string> roles;
+  for (size_t r = 0; r < m.roles.size(); ++r)
+    if (used[r]) remap[r] = int(roles.size()), roles.push_back(m.roles[r]);
+  for (uint16_t& r : m.face_role) r = uint16_t(remap[r]);
+  m.roles = roles;
+}
+
+void transform(triangle_mesh& m, const guide_frame& f) {
+  for (vec3& p : m.positions) p = f.to_world(p);
+}
+
+// Drilled face in local coordinates: inward normal, across-face axis, face position and the
+// guide's extent along the inward normal.
+struct drill_face {
+  vec3 inward, across;
+  double surface;  // signed distance of the face from the axis, along -inward
+  double extent;   // material depth along inward
+  double half_across;
+};
+
+drill_face face_of(const perforated_guide_settings& s) {
+  if (s.rod) {
+    const double a = deg_to_rad(s.azimuth_deg);
+    const vec3 radial(std::cos(a), std::sin(a), 0.0);
+    // The rod's polygon has a flat facet centred on the hole azimuth.
+    return {-radial, vec3(-std::sin(a), std::cos(a), 0.0), s.radius * std::cos(pi / s.segments),
+            2.0 * s.radius * std::cos(pi / s.segments), s.radius * std::cos(pi / s.segments)};
+  }
+  if (s.face == "back") return {vec3::UnitY(), vec3::UnitX(), 0.5 * s.thickness, s.thickness, 0.5 * s.width};
+  if (s.face == "front") return {-vec3::UnitY(), vec3::UnitX(), 0.5 * s.thickness, s.thickness, 0.5 * s.width};
+  if (s.face == "left") return {vec3::UnitX(), vec3::UnitY(), 0.5 * s.width, s.width, 0.5 * s.thickness};
+  return {-vec3::UnitX(), vec3::UnitY(), 0.5 * s.width, s.width, 0.5 * s.thickness};
+}
+
+triangle_mesh make_bar(const perforated_guide_settings& s) {
+  triangle_mesh m = make_box(vec3(0, 0, 0.5 * s.length), vec3(s.width, s.thickness, s.length));
+  // make_box's faces in order: -z, +z, -y, +y, -x, +x, two triangles each.
+  m.roles = {"entrance_face", "end_face", "back_face", "front_face", "side_faces"};
+  const uint16_t role[6] = {0, 1, 2, 3, 4, 4};
+  for (size_t f = 0; f < m.triangles.size(); ++f) m.face_role[f] = role[f / 2];
+  return m;
+}
+
+triangle_mesh make_rod(const perforated_guide_settings& s) {
+  triangle_mesh m;
+  m.roles = {"side", "entrance_face", "end_face"};
+  const int n = s.segments;
+  const double a0 = deg_to_rad(s.azimuth_deg) + pi / n;  // a facet centred on the holes
+  for (int i = 0; i < n; ++i) {
+    const double a = a0 + 2.0 * pi * i / n;
+    m.add_vertex(vec3(s.radius * std::cos(a), s.radius * std::sin(a), 0.0));
+    m.add_vertex(vec3(s.radius * std::cos(a), s.radius * std::sin(a), s.length));
+  }
+  const size_t c0 = m.add_vertex(vec3::Zero()), c1 = m.add_vertex(vec3(0, 0, s.length));
+  for (int i = 0; i < n; ++i) {
+    const size_t b0 = 2 * i, t0 = b0 + 1, b1 = 2 * ((i + 1) % n), t1 = b1 + 1;
+    m.add_triangle(b0, b1, t1, 0);
+    m.add_triangle(b0, t1, t0, 0);
+    m.add_triangle(c0, b1, b0, 1);
+    m.add_triangle(c1, t0, t1, 2);
+  }
+  return m;
+}
+
+// All holes as one closed tool mesh of disjoint cylinders, starting outside the face.
+triangle_mesh make_tool(const perforated_guide_settings& s, const drill_face& df) {
+  triangle_mesh tool;
+  tool.roles = {"hole_walls", "hole_entry", "hole_bottoms"};
+  for (const hole_spec& h : s.holes) {
+    const double margin = std::max(1.0, 0.2 * h.diameter);
+    const vec3 base = -df.inward * (df.surface + margin) + df.across * s.offset + vec3(0, 0, h.z);
+    // Through holes reach past the far side (for a rod its farthest point, the radius).
+    const double far = s.rod ? df.surface + s.radius : df.extent;
+    const double len = margin + (s.through ? far + margin : h.depth);
+    triangle_mesh c = make_cylinder(base, df.inward, 0.5 * h.diameter, len, s.hole_segments);
+    c.roles = {"hole_walls", "hole_entry", "hole_bottoms"};  // side, base_cap (outside), top_cap
+    tool.append(c);
+  }
+  return tool;
+}
+
+}  // namespace
+
+std::vector<double> hole_positions(const std::string& distribution, int count, double pitch,
+                                   double start, double end, double ratio) {
+  std::vector<double> z;
+  const double span = end - start;
+  if (distribution == "uniform" && pitch > 0.0) {
+    const int n = int(std::floor(span / pitch + 1e-9));
+    const double first = start + 0.5 * (span - (n - 1) * pitch);
+    for (int k = 0; k < n; ++k) z.push_back(first + k * pitch);
+    return z;
+  }
+  for (int k = 0; k < count; ++k) {
+    const double F = (k + 0.5) / count;  // cumulative share of the holes
+    double u = F;                        // uniform
+    if (distribution == "linear" && std::abs(ratio - 1.0) > 1e-12) {
+      // density 1 + (ratio - 1) u: solve u + (ratio - 1) u^2 / 2 = F (1 + (ratio - 1) / 2).
+      const double a = 0.5 * (ratio - 1.0), c = F * (1.0 + a);
+      u = 2.0 * c / (1.0 + std::sqrt(1.0 + 4.0 * a * c));
+    } else if (distribution == "exponential" && std::abs(ratio - 1.0) > 1e-12) {
+      u = std::log1p(F * (ratio - 1.0)) / std::log(ratio);  // density ratio^u
+    }
+    z.push_back(start + u * span);
+  }
+  return z;
+}
+
+void perforated_guide_settings::check() const {
+  if (rod ? !(radius > 0.0) : !(width > 0.0 && thickness > 0.0))
+    throw settings_error(rod ? "/radius" : "/width", "the section must have a positive size");
+  if (rod && segments < 8) throw settings_error("/segments", "must be at least 8");
+  if (!(length > 0.0)) throw settings_error("/length", "must be > 0");
+  if (!rod && face != "back" && face != "front" && face != "left" && face != "right")
+    throw settings_error("/holes/face", "must be back, front, left or right, got '" + face + "'");
+  if (hole_segments < 6) throw settings_error("/holes/segments", "must be at least 6");
+  if (holes.empty()) throw settings_error("/holes", "the pattern has no holes");
+  if (back_reflector && !(back_reflector->gap > 0.0)) throw settings_error("/back_reflector/gap", "must be > 0");
+  if (end_mirror && !(end_mirror->gap > 0.0)) throw settings_error("/end_mirror/gap", "must be > 0");
+  const drill_face df = face_of(*this);
+  for (size_t k = 0; k < holes.size(); ++k) {
+    const hole_spec& h = holes[k];
+    char where[96];
+    std::snprintf(where, sizeof where, "hole %zu (z = %.6g mm, diameter %.6g mm)", k, h.z, h.diameter);
+    if (!(h.diameter > 0.0)) throw settings_error("/holes", std::string(where) + ": diameter must be > 0");
+    if (std::abs(offset) + 0.5 * h.diameter > df.half_across - min_wall)
+      throw settings_error("/holes", std::string(where) + " does not fit across the face (half-width " +
+                                         std::to_string(df.half_across) + " mm, offset " +
+                                         std::to_string(offset) + " mm)");
+    if (!through && !(h.depth > 0.0 && h.depth < df.extent - min_wall))
+      throw settings_error("/holes", std::string(where) + ": depth must be in (0, " +
+                                         std::to_string(df.extent - min_wall) + ") mm, got " +
+                                         std::to_string(h.depth) + " (or use through)");
+    if (h.z - 0.5 * h.diameter < min_wall || h.z + 0.5 * h.diameter > length - min_wall)
+      throw settings_error("/holes", std::string(where) + " cuts the entrance or end face");
+    if (k > 0 && h.z - holes[k - 1].z < 0.5 * (h.diameter + holes[k - 1].diameter) + min_wall)
+      throw settings_error("/holes", std::string(where) + " overlaps the previous hole (z = " +
+                                         std::to_string(holes[k - 1].z) + " mm): fewer or smaller holes");
+  }
+}
+
+std::vector<generated_part> make_perforated_guide(const perforated_guide_settings& s) {
+  s.check();
+  const guide_frame f = guide_frame::from(s.origin, s.axis, s.up);
+  const drill_face df = face_of(s);
+  triangle_mesh solid = mesh_difference(s.rod ? make_rod(s) : make_bar(s), make_tool(s, df));
+  for (uint16_t r : solid.face_role)
+    if (solid.roles[r] == "hole_entry") throw mesh_boolean_error("boolean: a hole's outer cap survived");
+  drop_empty_roles(solid);
+  transform(solid, f);
+  std::vector<generated_part> parts;
+  parts.push_back({"", std::move(solid), true, material_source::entry(), {}});
+
+  if (s.back_reflector) {
+    const double w = s.rod ? 2.0 * s.radius : 2.0 * df.half_across;
+    const double d = (s.rod ? s.radius : df.surface) + s.back_reflector->gap;
+    triangle_mesh r = make_rectangle(-df.inward * d + vec3(0, 0, 0.5 * s.length), df.inward,
+                                     vec3::UnitZ(), w, s.length);
+    transform(r, f);
+    parts.push_back({"back_reflector", std::move(r), false, material_source::at({"back_reflector"}, "material"), {}});
+  }
+  if (s.end_mirror) {
+    const vec3 c(0, 0, s.length + s.end_mirror->gap);
+    triangle_mesh m = s.rod ? make_disc(c, -vec3::UnitZ(), s.radius, s.segments)
+                            : make_rectangle(c, -vec3::UnitZ(), vec3::UnitY(), s.width, s.thickness);
+    transform(m, f);
+    parts.push_back({"end_mirror", std::move(m), false, material_source::at({"end_mirror"}, "material"), {}});
+  }
+  return parts;
+}
+
+perforated_guide_settings read_perforated_guide_settings(const spec_node& n) {
+  perforated_guide_settings s;
+  const std::string shape = n.string("shape", "bar");
+  if (shape != "bar" && shape != "rod") n.fail_key("shape", "must be bar or rod, got '" + shape + "'");
+  s.rod = shape == "rod";
+  if (s.rod) {
+    s.radius = n.number_in("radius", s.radius, 0.0, HUGE_VAL, true);
+    s.segments = int(n.integer_in("segments", s.segments, 8, 100000));
+  } else {
+    s.width = n.number_in("width", s.width, 0.0, HUGE_VAL, true);
+    s.thickness = n.number_in("thickness", s.thickness, 0.0, HUGE_VAL, true);
+  }
+  s.length = n.number_in("length", std::nullopt, 0.0, HUGE_VAL, true);
+  read_placement(n, s.origin, s.axis, s.up);
+
+  // Holes: the common keys, then the distribution's own.
+  const spec_node h = n.child("holes");
+  h.require_object();
+  if (s.rod)
+    s.azimuth_deg = h.number_in("azimuth_deg", s.azimuth_deg, -360.0, 360.0);
+  else
+    s.face = h.string("face", s.face);
+  s.offset = h.number("offset", 0.0);
+  s.through = h.boolean("through", false);
+  s.hole_segments = int(h.integer_in("segments", s.hole_segments, 6, 1024));
+  const std::string dist = h.string("distribution", "uniform");
+  std::optional<double> diameter, depth;
+  if (h.has("diameter")) diameter = h.number_in("diameter", std::nullopt, 0.0, HUGE_VAL, true);
+  if (!s.through) {
+    if (h.has("depth")) depth = h.number_in("depth", std::nullopt, 0.0, HUGE_VAL, true);
+  }
+  if (dist == "list") {
+    const spec_node list = h.child("positions");
+    if (!list.is_array() || list.size() == 0) list.fail("must be a non-empty array of {\"z\": mm}");
+    for (size_t k = 0; k < list.size(); ++k) {
+      const spec_node e = list.element(k);
+      e.require_object();
+      hole_spec hs;
+      hs.z = e.number_in("z", std::nullopt, 0.0, s.length);
+      hs.diameter = e.number_in("diameter", diameter, 0.0, HUGE_VAL, true);
+      hs.depth = s.through ? 0.0 : e.number_in("depth", depth, 0.0, HUGE_VAL, true);
+      s.holes.push_back(hs);
+    }
+    std::stable_sort(s.holes.begin(), s.holes.end(), [](const auto& a, const auto& b) { return a.z < b.z; });
+  } else if (dist == "uniform" || dist == "linear" || dist == "exponential") {
+    if (!diameter) h.fail_key("diameter", "is required");
+    if (!s.through && !depth) h.fail_key("depth", "is required for blind holes (or set through)");
+    int count = 0;
+    double pitch = 0.0, ratio = 1.0;
+    if (dist == "uniform" && h.has("pitch")) {
+      if (h.has("count")) h.fail_key("count", "give count or pitch, not both");
+      pitch = h.number_in("pitch", std::nullopt, 0.0, HUGE_VAL, true);
+    } else {
+      count = int(h.integer_in("count", std::nullopt, 1, 100000));
+    }
+    if (dist != "uniform") ratio = h.number_in("density_ratio", 4.0, 0.0, HUGE_VAL, true);
+    const double start = h.number_in("start", 0.0, 0.0, s.length);
+    const double end = h.number_in("end", s.length, 0.0, s.length);
+    if (!(end > start)) h.fail_key("end", "must be greater than start");
+    for (double z : hole_positions(dist, count, pitch, start, end, ratio))
+      s.holes.push_back({z, *diameter, depth.value_or(0.0)});
+    if (s.holes.empty()) h.fail_key("pitch", "no hole fits between start and end");
+  } else {
+    h.fail_key("distribution", "must be uniform, linear, exponential or list, got '" + dist + "'");
+  }
+  if (n.has("back_reflector")) {
+    const spec_node b = n.child("back_reflector");
+    b.require_object();
+    s.back_reflector = perforated_guide_settings::back_reflector_t{};
+    s.back_reflector->gap = b.number_in("gap", s.back_reflector->gap, 0.0, HUGE_VAL, true);
+  }
+  if (n.has("end_mirror")) {
+    const spec_node e = n.child("end_mirror");
+    e.require_object();
+    s.end_mirror = perforated_guide_settings::end_mirror_t{};
+    s.end_mirror->gap = e.number_in("gap", s.end_mirror->gap, 0.0, HUGE_VAL, true);
+  }
+  check_settings(n, s);
+  return s;
+}
+
+generated_geometry create_perforated_solid_guide(const spec_node& n) {
+  const perforated_guide_settings s = read_perforated_guide_settings(n);
+  generated_geometry g;
+  try {
+    g.parts = make_perforated_guide(s);
+  } catch (const mesh_boolean_error& e) {
+    n.fail_key("holes", std::string("cannot cut the holes: ") + e.what());
+  }
+  json holes = json::array();
+  for (const hole_spec& h : s.holes) {
+    json j = {{"z", h.z}, {"diameter", h.diameter}};
+    if (!s.through) j["depth"] = h.depth;
+    holes.push_back(j);
+  }
+  g.derived = {{"hole_count", s.holes.size()}, {"holes", holes}};
+  return g;
+}
+
+}  // namespace lg

@@ -1,0 +1,137 @@
+// The one translation unit of the generators that includes CGAL (about a minute to compile).
+// Roles survive the boolean through a corefinement visitor writing a face property map
+// (CGAL example corefinement_mesh_union_with_attributes.cpp).
+#include "lightguide/mesh_cgal.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <map>
+#include <memory>
+
+namespace lg {
+namespace {
+
+namespace pmp = CGAL::Polygon_mesh_processing;
+using kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using surface_mesh = CGAL::Surface_mesh<kernel::Point_3>;
+using face_index = surface_mesh::Face_index;
+using role_map = surface_mesh::Property_map<face_index, int>;
+
+// Builds a halfedge mesh; false when a face cannot be added (non-manifold or flipped).
+bool to_surface_mesh(const triangle_mesh& m, surface_mesh& out, role_map* roles,
+                     const std::vector<int>& role_ids) {
+  std::vector<surface_mesh::Vertex_index> v;
+  v.reserve(m.positions.size());
+  for (const vec3& p : m.positions) v.push_back(out.add_vertex(kernel::Point_3(p.x(), p.y(), p.z())));
+  for (size_t f = 0; f < m.triangles.size(); ++f) {
+    const auto& t = m.triangles[f];
+    const face_index fi = out.add_face(v[t[0]], v[t[1]], v[t[2]]);
+    if (fi == surface_mesh::null_face()) return false;
+    if (roles) (*roles)[fi] = role_ids[m.face_role[f]];
+  }
+  return true;
+}
+
+// Copies face roles into split and copied faces. CGAL copies visitors: state lives in a
+// shared block so every copy writes the same maps.
+struct role_visitor : public pmp::Corefinement::Default_visitor<surface_mesh> {
+  struct state {
+    std::map<const surface_mesh*, role_map> maps;
+    int current = -1;
+  };
+  std::shared_ptr<state> s = std::make_shared<state>();
+
+  void before_subface_creations(face_index f_old, surface_mesh& tm) {
+    s->current = s->maps.at(&tm)[f_old];
+  }
+  void after_subface_created(face_index f_new, surface_mesh& tm) { s->maps.at(&tm)[f_new] = s->current; }
+  void after_face_copy(face_index f_src, const surface_mesh& src, face_index f_tgt,
+                       surface_mesh& tgt) {
+    s->maps.at(&tgt)[f_tgt] = s->maps.at(&src)[f_src];
+  }
+};
+
+std::string describe(const char* which, const surface_mesh& m) {
+  if (!CGAL::is_closed(m)) return std::string(which) + " is not closed";
+  if (pmp::does_self_intersect(m)) return std::string(which) + " intersects itself";
+  if (!pmp::does_bound_a_volume(m)) return std::string(which) + " does not bound a volume";
+  return "";
+}
+
+}  // namespace
+
+cgal_mesh_report cgal_inspect(const triangle_mesh& m) {
+  cgal_mesh_report r;
+  surface_mesh sm;
+  if (!to_surface_mesh(m, sm, nullptr, {})) {
+    r.manifold = false;
+    return r;
+  }
+  r.closed = CGAL::is_closed(sm);
+  r.self_intersects = pmp::does_self_intersect(sm);
+  r.area = pmp::area(sm);
+  if (r.closed) r.volume = pmp::volume(sm);
+  return r;
+}
+
+triangle_mesh mesh_difference(const triangle_mesh& a, const triangle_mesh& b) {
+  // Result roles: a's, then b's that are new (merged by name).
+  triangle_mesh result;
+  result.roles.clear();
+  std::vector<int> a_ids, b_ids;
+  for (const auto& r : a.roles) a_ids.push_back(result.role_index(r));
+  for (const auto& r : b.roles) b_ids.push_back(result.role_index(r));
+
+  surface_mesh ma, mb;
+  role_map ra = ma.add_property_map<face_index, int>("f:lg_role", -1).first;
+  role_map rb = mb.add_property_map<face_index, int>("f:lg_role", -1).first;
+  if (!to_surface_mesh(a, ma, &ra, a_ids))
+    throw mesh_boolean_error("boolean: the solid is not a manifold mesh");
+  if (!to_surface_mesh(b, mb, &rb, b_ids))
+    throw mesh_boolean_error("boolean: the cutting tool is not a manifold mesh");
+  for (const std::string& problem : {describe("the solid", ma), describe("the cutting tool", mb)})
+    if (!problem.empty()) throw mesh_boolean_error("boolean: " + problem);
+
+  role_visitor visitor;
+  visitor.s->maps.emplace(&ma, ra);
+  visitor.s->maps.emplace(&mb, rb);
+  bool ok = false;
+  try {
+    ok = pmp::corefine_and_compute_difference(
+        ma, mb, ma, CGAL::parameters::visitor(visitor).throw_on_self_intersection(true));
+  } catch (const pmp::Corefinement::Self_intersection_exception&) {
+    throw mesh_boolean_error("boolean: corefinement found self-intersections");
+  }
+  if (!ok) throw mesh_boolean_error("boolean: CGAL could not compute the difference (non-manifold result)");
+  if (!CGAL::is_closed(ma)) throw mesh_boolean_error("boolean: the result is not closed");
+  if (pmp::does_self_intersect(ma))
+    throw mesh_boolean_error("boolean: the result intersects itself (rounding of new vertices)");
+
+  ma.collect_garbage();
+  ra = ma.property_map<face_index, int>("f:lg_role").first;
+  result.positions.reserve(ma.number_of_vertices());
+  for (auto v : ma.vertices()) {
+    const auto& p = ma.point(v);
+    result.positions.emplace_back(p.x(), p.y(), p.z());
+  }
+  for (face_index f : ma.faces()) {
+    std::array<uint32_t, 3> t;
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(ma.halfedge(f), ma)) {
+      if (k == 3) throw mesh_boolean_error("boolean: the result has a non-triangular face");
+      t[k++] = uint32_t(v.idx());
+    }
+    if (k != 3) throw mesh_boolean_error("boolean: the result has a degenerate face");
+    const int role = ra[f];
+    if (role < 0) throw mesh_boolean_error("boolean: a face of the result lost its surface role");
+    result.add_triangle(t[0], t[1], t[2], uint16_t(role));
+  }
+  return result;
+}
+
+}  // namespace lg

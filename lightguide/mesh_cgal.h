@@ -1,0 +1,35 @@
+// Mesh checks and booleans on CGAL's Polygon_mesh_processing, kept behind plain lightguide types
+// so that only mesh_cgal.cpp pays CGAL's compile time.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "core/mesh.h"
+
+namespace lg {
+
+class mesh_boolean_error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct cgal_mesh_report {
+  bool manifold = true;          // every face could be added to a halfedge mesh
+  bool closed = false;           // no border edges
+  bool self_intersects = false;  // some faces intersect other than at shared edges or vertices
+  double volume = 0.0;           // mm^3, only when closed
+  double area = 0.0;             // mm^2
+};
+
+// CGAL's view of a mesh: manifoldness, closure, does_self_intersect, volume and area.
+cgal_mesh_report cgal_inspect(const triangle_mesh& m);
+
+// a minus b by corefinement (Polygon_mesh_processing::corefine_and_compute_difference). Both
+// must be closed, free of self-intersections and bound a volume. Face roles survive: faces of
+// a keep their role, faces from b's boundary keep b's role (roles merged by name). Throws
+// mesh_boolean_error saying which check failed.
+triangle_mesh mesh_difference(const triangle_mesh& a, const triangle_mesh& b);
+
+}  // namespace lg
