@@ -1,6 +1,5 @@
 #include "core/interface.h"
 
-#include <cfloat>
 
 namespace lg {
 namespace {
@@ -10,12 +9,6 @@ void cross(media_stack& m, int solid, bool entering) {
     m.push(solid);
   else
     m.remove(solid);
-}
-
-// How far apart (along the ray) two faces may be and still count as one interface.
-double coincidence_tolerance(const vec3& p, double cos_d) {
-  const double scale = std::max(1.0, p.cwiseAbs().maxCoeff());
-  return 8.0 * double(FLT_EPSILON) * scale / std::max(std::abs(cos_d), 1e-3);
 }
 
 }  // namespace
@@ -35,7 +28,7 @@ surface_crossing resolve_crossing(const scene& s, const ray_hit& h, const vec3& 
   cross(c.after, sf.solid, entering);
   // Touching solids: a coincident face of another solid changes the medium beyond.
   if (s.solids_may_touch()) {
-    const double tol = coincidence_tolerance(h.p, cos_d);
+    const double tol = scene::coincidence_tolerance(h.p, cos_d);
     ray_hit h2;
     if (s.intersect_excluding(o, d, h.geom, h.t - tol, h.t + tol, h2)) {
       const surface& s2 = s.surfaces()[h2.surface];

@@ -13,6 +13,8 @@
 #include <chrono>
 #include <numeric>
 #include <stdexcept>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 
 namespace lg {
@@ -58,6 +60,9 @@ trace_result trace_photons(const scene& s, const trace_settings& st) {
 
   const int threads = st.threads > 0 ? st.threads : tbb::info::default_concurrency();
   tbb::task_arena arena(threads);
+  std::mutex m;
+  std::condition_variable finished_cv;
+  bool finished = false;
   std::thread worker([&] {
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<uint64_t>(0, chunks, 1), [&](const auto& range) {
@@ -77,11 +82,17 @@ trace_result trace_photons(const scene& s, const trace_settings& st) {
         }
       });
     });
+    std::lock_guard<std::mutex> lock(m);
+    finished = true;
+    finished_cv.notify_all();
   });
-  while (done.load() < st.photons && !cancelled.load()) {
-    if (st.progress) st.progress(done.load(), st.photons);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    if (st.cancel && st.cancel->load()) break;
+  // Progress about ten times a second; wake at once when the work is done.
+  {
+    std::unique_lock<std::mutex> lock(m);
+    while (!finished) {
+      if (st.progress) st.progress(done.load(), st.photons);
+      finished_cv.wait_for(lock, std::chrono::milliseconds(100));
+    }
   }
   worker.join();
   if (st.progress) st.progress(done.load(), st.photons);

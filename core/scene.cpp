@@ -310,6 +310,11 @@ vec3 scene::offset_origin(const vec3& p, const vec3& ng, const vec3& side) {
   return p + (side.dot(ng) >= 0.0 ? eps : -eps) * ng;
 }
 
+double scene::coincidence_tolerance(const vec3& p, double cos_d) {
+  const double scale = std::max(1.0, p.cwiseAbs().maxCoeff());
+  return 8.0 * double(FLT_EPSILON) * scale / std::max(std::abs(cos_d), 1e-3);
+}
+
 media_stack scene::media_at(const vec3& p) const {
   media_stack result;
   if (media_.empty()) return result;
@@ -325,6 +330,15 @@ media_stack scene::media_at(const vec3& p) const {
     const int s = surfaces_[h.surface].solid;
     if (s >= 0) {
       if (crossings[s]++ == 0) first[s] = travelled;
+      // A touching solid's coincident face is skipped by the offset below: count it here.
+      if (solids_may_touch_) {
+        const double tol = coincidence_tolerance(h.p, dir.dot(h.ng));
+        ray_hit h2;
+        if (intersect_excluding(o, dir, h.geom, h.t - tol, h.t + tol, h2)) {
+          const int s2 = surfaces_[h2.surface].solid;
+          if (s2 >= 0 && s2 != s && crossings[s2]++ == 0) first[s2] = travelled;
+        }
+      }
     }
     o = offset_origin(h.p, h.ng, dir);
   }

@@ -105,6 +105,8 @@ class scene {
   bool solids_may_touch() const { return solids_may_touch_; }
   // Origin for a new ray leaving point p on the side of normal n that `side` points to.
   static vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& side);
+  // How far apart along a ray (cos_d = ray.normal) two faces may be and still be one interface.
+  static double coincidence_tolerance(const vec3& p, double cos_d);
 
   const std::vector<std::unique_ptr<material>>& materials() const { return materials_; }
   const std::vector<std::string>& material_names() const { return material_names_; }

@@ -30,6 +30,30 @@ struct nested_boxes {
   }
 };
 
+TEST(media, touching_solids_are_both_counted_where_their_faces_coincide) {
+  // Boxes at z 0..10 and 10..20 share the face z = 10: a parity ray leaving the lower box
+  // through it enters the upper one, and must count both crossings.
+  scene s;
+  const int glass = s.add_material("glass", make_dielectric(1.5, 0.0));
+  s.add_object({"lower", make_box(vec3(0, 0, 5), vec3(10, 10, 10)), {glass}, glass});
+  s.add_object({"upper", make_box(vec3(0, 0, 15), vec3(10, 10, 10)), {glass}, glass});
+  s.add_source(make_point_source(1.0, vec3(1, -2, 7)));
+  s.commit();
+  ASSERT_TRUE(s.solids_may_touch());
+  for (const vec3& p : {vec3(1, -2, 7), vec3(-3, 4, 2), vec3(0.5, 0.5, 9.5)}) {
+    const media_stack m = s.media_at(p);
+    ASSERT_EQ(m.size, 1) << p.transpose();
+    EXPECT_EQ(m.top(), 0) << p.transpose();
+  }
+  for (const vec3& p : {vec3(1, -2, 13), vec3(-3, 4, 19)}) {
+    const media_stack m = s.media_at(p);
+    ASSERT_EQ(m.size, 1) << p.transpose();
+    EXPECT_EQ(m.top(), 1) << p.transpose();
+  }
+  EXPECT_EQ(s.media_at(vec3(1, -2, 25)).size, 0);
+  EXPECT_EQ(s.source_media(0).top(), 0);
+}
+
 TEST(media, nested_boxes_innermost_on_top) {
   nested_boxes n;
   ASSERT_EQ(n.s.media().size(), 2u);
