@@ -3,6 +3,8 @@ add_executable(lightguide_tests
   spec_test.cpp
   generator_geometry_test.cpp
   hollow_tube_transmission_test.cpp
+  parabolic_collimation_test.cpp
+  perforated_extraction_test.cpp
   prism_pipe_acceptance_test.cpp
 )
 target_include_directories(lightguide_tests PRIVATE ${PROJECT_SOURCE_DIR})
