@@ -2,6 +2,7 @@ include(GoogleTest)
 add_executable(lightguide_tests
   spec_test.cpp
   generator_geometry_test.cpp
+  generator_spec_test.cpp
   hollow_tube_transmission_test.cpp
   parabolic_collimation_test.cpp
   perforated_extraction_test.cpp
