@@ -97,7 +97,6 @@ pipe_fixture& fixture() {
   return f;
 }
 
-double raw_rays_per_second = 0.0;  // from BM_raw_intersect, for the ratio
 
 // Raw Embree: one rtcIntersect1 per recorded ray, nothing else.
 double run_raw(benchmark::State* state) {
@@ -148,19 +147,23 @@ double run_raw(benchmark::State* state) {
 }
 
 void BM_raw_intersect(benchmark::State& state) {
-  raw_rays_per_second = run_raw(&state);
+  run_raw(&state);
 }
 
 // The photon tracer on one thread: segments (rtcIntersect1 calls) per second of trace time.
 void BM_trace_photons(benchmark::State& state) {
   const pipe_fixture& f = fixture();
-  if (raw_rays_per_second == 0.0) raw_rays_per_second = run_raw(nullptr);
   lg::trace_settings st;
   st.photons = uint64_t(state.range(0));
   st.threads = 1;
   uint64_t segments = 0, photons = 0, detected = 0;
-  double seconds = 0.0;
+  double seconds = 0.0, raw_sum = 0.0;
+  int rounds = 0;
   for (auto _ : state) {
+    // Raw rays and the tracer alternate, so both see the same machine load (shared machines
+    // are noisy); the ratio uses the mean raw rate over these rounds.
+    raw_sum += run_raw(nullptr);
+    ++rounds;
     st.seed = 1 + state.iterations();
     const lg::trace_result r = lg::trace_photons(f.s, st);
     state.SetIterationTime(r.seconds);
@@ -174,8 +177,9 @@ void BM_trace_photons(benchmark::State& state) {
   state.counters["segments_per_s"] = rate;
   state.counters["segments_per_photon"] = double(segments) / double(photons);
   state.counters["transmission"] = double(detected) / double(photons);
-  state.counters["raw_rays_per_s"] = raw_rays_per_second;
-  state.counters["tracer_over_raw"] = rate / raw_rays_per_second;
+  const double raw = raw_sum / rounds;
+  state.counters["raw_rays_per_s"] = raw;
+  state.counters["tracer_over_raw"] = rate / raw;
 }
 
 // Fixed iteration counts keep the whole run near 20 s. trace_photons reports up to 100 ms of
@@ -185,7 +189,7 @@ BENCHMARK(BM_trace_photons)
     ->Arg(400'000)
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
-    ->Iterations(3);
+    ->Iterations(4);
 
 }  // namespace
 

@@ -135,12 +135,67 @@ int scene::add_camera(luminance_camera c) {
   return int(cameras_.size() - 1);
 }
 
+namespace {
+
+// Sets the bit of every face that shares an edge with a face turned by more than 10 degrees,
+// or an edge used by more than two faces.
+void mark_sharp(const std::vector<vec3f>& verts, const std::vector<std::array<uint32_t, 3>>& tris,
+                std::vector<uint64_t>& sharp) {
+  sharp.assign((tris.size() + 63) / 64, 0);
+  std::vector<std::pair<uint64_t, uint32_t>> edges;  // (undirected edge key, face)
+  edges.reserve(3 * tris.size());
+  for (size_t f = 0; f < tris.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t a = tris[f][k], b = tris[f][(k + 1) % 3];
+      edges.push_back({std::min(a, b) << 32 | std::max(a, b), uint32_t(f)});
+    }
+  std::sort(edges.begin(), edges.end());
+  const auto normal = [&](uint32_t f) {
+    const vec3 a = verts[tris[f][0]].cast<double>();
+    return vec3((verts[tris[f][1]].cast<double>() - a).cross(verts[tris[f][2]].cast<double>() - a)).normalized();
+  };
+  const auto mark = [&](uint32_t f) { sharp[f >> 6] |= uint64_t(1) << (f & 63); };
+  const double cos_limit = std::cos(10.0 * pi / 180.0);
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j].first == edges[i].first) ++j;
+    if (j - i > 2) {
+      for (size_t k = i; k < j; ++k) mark(edges[k].second);
+    } else if (j - i == 2 && normal(edges[i].second).dot(normal(edges[i + 1].second)) < cos_limit) {
+      mark(edges[i].second);
+      mark(edges[i + 1].second);
+    }
+    i = j;
+  }
+}
+
+}  // namespace
+
+void scene::mark_sharp_faces(geometry_record& rec) { mark_sharp(rec.vertices, rec.triangles, rec.sharp); }
+
 void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface) {
   geometry_record rec;
-  rec.face_surface = std::move(face_surface);
   rec.vertices.reserve(mesh.positions.size());
   for (const vec3& p : mesh.positions) rec.vertices.push_back(p.cast<float>());
   rec.triangles = mesh.triangles;
+  rec.info.resize(mesh.triangles.size());
+  for (size_t f = 0; f < mesh.triangles.size(); ++f) {
+    // From the float vertices Embree intersects, so planes and edges match its triangles.
+    const auto& t = mesh.triangles[f];
+    const vec3 a = rec.vertices[t[0]].cast<double>(), b = rec.vertices[t[1]].cast<double>(),
+               c = rec.vertices[t[2]].cast<double>();
+    const vec3 n = (b - a).cross(c - a);
+    const double area2 = n.norm();
+    triangle_info& ti = rec.info[f];
+    ti.d = area2 > 0.0 ? n.dot(a) / area2 : 0.0;
+    const double edge[3] = {(c - b).norm(), (c - a).norm(), (b - a).norm()};
+    for (int k = 0; k < 3; ++k) ti.h[k] = edge[k] > 0.0 ? float(area2 / edge[k]) : 0.0f;
+    ti.surface = face_surface[f];
+    rec.min_altitude = std::min(rec.min_altitude, double(std::min({ti.h[0], ti.h[1], ti.h[2]})));
+    if (f == 0) rec.uniform_surface = ti.surface;
+    if (ti.surface != rec.uniform_surface) rec.uniform_surface = -1;
+  }
+  mark_sharp_faces(rec);
 
   RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
   // Buffers made by Embree itself come padded for its 16-byte vertex loads.
@@ -243,46 +298,68 @@ void reject_excluded(const RTCFilterFunctionNArguments* args) {
 bool scene::trace(RTCRayHit& rh, RTCIntersectContext& ctx, ray_hit& hit) const {
   rtcIntersect1(rtc_scene_, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  // Rebuild the point from barycentrics in double: it then lies on the triangle's plane to
-  // double precision, so offsetting along the normal reliably leaves the surface.
   const geometry_record& g = geometries_[rh.hit.geomID];
+  hit.t = rh.ray.tfar;
+  // Embree's geometric normal follows the winding order, like ours; it is in the cache.
+  hit.ng = vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
+  hit.geom = rh.hit.geomID;
+  // From the float ray Embree traced, so t matches its origin and direction.
+  const vec3 of(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z), df(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+  hit.p = of + hit.t * df;
+  // Float barycentrics can put the point just outside the triangle (u + v = 1 + 1 ulp). At a
+  // corner of a solid the offset origin then lies outside the neighbouring face and the photon
+  // escapes (1 in 20000 photons in a 2 x 2 x 1000 mm TIR rod). A point farther than twice the
+  // offset distance (plus the float error of t) from every edge is safe; distance to the edge
+  // opposite vertex k = barycentric_k x altitude_k.
+  const double u = rh.hit.u, v = rh.hit.v, b0 = 1.0 - u - v;
+  const double margin = offset_distance(hit.p);
+  const double t_err = 4.0 * double(FLT_EPSILON) * (of.cwiseAbs().maxCoeff() + hit.t);
+  const double safe = margin + t_err;
+  const double b_min = std::min(b0, std::min(u, v));
+
+  const bool sharp = g.is_sharp(rh.hit.primID);
+
+  // Fastest: one surface for the whole mesh, no sharp edge near, and t accurate enough that
+  // the point is within a quarter offset of the plane. Touches no per-triangle memory.
+  if (g.uniform_surface >= 0 && t_err * std::abs(df.dot(hit.ng)) <= 0.25 * margin * df.norm() &&
+      (!sharp || b_min * g.min_altitude >= safe)) {
+    hit.surface = g.uniform_surface;
+    return true;
+  }
+  // Otherwise one cache line per triangle: surface id, plane and altitudes.
+  const triangle_info& ti = g.info[rh.hit.primID];
+  hit.surface = ti.surface;
+  hit.p -= (hit.ng.dot(hit.p) - ti.d) * hit.ng;  // onto the plane, in double
+  if (!sharp || (b0 * ti.h[0] >= safe && u * ti.h[1] >= safe && v * ti.h[2] >= safe)) return true;
+
+  // Near an edge: rebuild the point from barycentrics on the exact triangle and keep it one
+  // offset distance inside every edge, or midway where the triangle is narrower than that (the
+  // tips of long thin triangles).
   const auto& tri = g.triangles[rh.hit.primID];
   const vec3 v0 = g.vertices[tri[0]].cast<double>();
   const vec3 e1 = g.vertices[tri[1]].cast<double>() - v0;
   const vec3 e2 = g.vertices[tri[2]].cast<double>() - v0;
-  hit.t = rh.ray.tfar;
-  hit.p = v0 + double(rh.hit.u) * e1 + double(rh.hit.v) * e2;
-  hit.ng = e1.cross(e2).normalized();
-  // Float barycentrics can put the point just outside the triangle (u + v = 1 + 1 ulp). At a
-  // corner of a solid the offset origin then lies outside the neighbouring face and the photon
-  // escapes (1 in 20000 photons in a 2 x 2 x 1000 mm TIR rod). Keep the point one offset
-  // distance inside every edge, or midway where the triangle is narrower than that (the tips of
-  // long thin triangles).
-  {
-    const vec3 corner[3] = {v0, v0 + e1, v0 + e2};
-    vec3 inward[3];
-    double dist[3];
-    for (int k = 0; k < 3; ++k) {
-      inward[k] = hit.ng.cross(corner[(k + 1) % 3] - corner[k]).normalized();
-      dist[k] = (hit.p - corner[k]).dot(inward[k]);
-    }
-    const double margin = (offset_origin(hit.p, hit.ng, hit.ng) - hit.p).norm();
-    for (int pass = 0; pass < 2; ++pass)  // a second pass settles points outside two edges
-      for (int k = 0; k < 3; ++k) {
-        if (dist[k] >= margin) continue;
-        double room = std::numeric_limits<double>::infinity();  // to the far side along inward[k]
-        for (int j = 0; j < 3; ++j) {
-          const double rate = inward[k].dot(inward[j]);
-          if (j != k && rate < 0.0) room = std::min(room, dist[j] / -rate);
-        }
-        const double step = std::min(margin - dist[k], 0.5 * (room - dist[k]));
-        if (step <= 0.0) continue;
-        hit.p += step * inward[k];
-        for (int j = 0; j < 3; ++j) dist[j] += step * inward[k].dot(inward[j]);
-      }
+  hit.p = v0 + u * e1 + v * e2;
+  const vec3 corner[3] = {v0, v0 + e1, v0 + e2};
+  vec3 inward[3];
+  double dist[3];
+  for (int k = 0; k < 3; ++k) {
+    inward[k] = hit.ng.cross(corner[(k + 1) % 3] - corner[k]).normalized();
+    dist[k] = (hit.p - corner[k]).dot(inward[k]);
   }
-  hit.surface = g.face_surface[rh.hit.primID];
-  hit.geom = rh.hit.geomID;
+  for (int pass = 0; pass < 2; ++pass)  // a second pass settles points outside two edges
+    for (int k = 0; k < 3; ++k) {
+      if (dist[k] >= margin) continue;
+      double room = std::numeric_limits<double>::infinity();  // to the far side along inward[k]
+      for (int j = 0; j < 3; ++j) {
+        const double rate = inward[k].dot(inward[j]);
+        if (j != k && rate < 0.0) room = std::min(room, dist[j] / -rate);
+      }
+      const double step = std::min(margin - dist[k], 0.5 * (room - dist[k]));
+      if (step <= 0.0) continue;
+      hit.p += step * inward[k];
+      for (int j = 0; j < 3; ++j) dist[j] += step * inward[k].dot(inward[j]);
+    }
   return true;
 }
 
@@ -303,10 +380,13 @@ bool scene::intersect_excluding(const vec3& o, const vec3& d, unsigned exclude, 
   return trace(rh, ctx.base, hit);
 }
 
-vec3 scene::offset_origin(const vec3& p, const vec3& ng, const vec3& side) {
+double scene::offset_distance(const vec3& p) {
   // A few float ulps of the largest coordinate: Embree works in float.
-  const double scale = std::max(1.0, p.cwiseAbs().maxCoeff());
-  const double eps = 16.0 * double(FLT_EPSILON) * scale;
+  return 16.0 * double(FLT_EPSILON) * std::max(1.0, p.cwiseAbs().maxCoeff());
+}
+
+vec3 scene::offset_origin(const vec3& p, const vec3& ng, const vec3& side) {
+  const double eps = offset_distance(p);
   return p + (side.dot(ng) >= 0.0 ? eps : -eps) * ng;
 }
 

@@ -105,6 +105,7 @@ class scene {
   bool solids_may_touch() const { return solids_may_touch_; }
   // Origin for a new ray leaving point p on the side of normal n that `side` points to.
   static vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& side);
+  static double offset_distance(const vec3& p);  // how far offset_origin moves off the surface
   // How far apart along a ray (cos_d = ray.normal) two faces may be and still be one interface.
   static double coincidence_tolerance(const vec3& p, double cos_d);
 
@@ -127,13 +128,28 @@ class scene {
   media_stack media_at(const vec3& p) const;
 
  private:
+  // What a hit needs of its triangle beyond Embree's own hit record, in half a cache line:
+  // fetching the vertices instead costs dependent cache misses per hit on large meshes.
+  struct alignas(32) triangle_info {
+    double d;        // plane offset n.v0 (n the unit winding normal)
+    float h[3];      // altitude onto the edge opposite vertex k (mm)
+    int32_t surface;
+  };
   struct geometry_record {
-    std::vector<int32_t> face_surface;  // surface index per triangle
-    std::vector<vec3f> vertices;        // what Embree sees
+    std::vector<triangle_info> info;  // per triangle
+    int32_t uniform_surface = -1;     // the surface of every face, or -1 if they differ
+    // Faces with an edge where the surface turns sharply (> 10 degrees): only there can a hit
+    // just outside the triangle put the offset origin behind the neighbouring face. A bitset,
+    // small enough to stay in cache.
+    std::vector<uint64_t> sharp;
+    bool is_sharp(unsigned prim) const { return (sharp[prim >> 6] >> (prim & 63)) & 1u; }
+    double min_altitude = std::numeric_limits<double>::infinity();  // over all triangles
+    std::vector<vec3f> vertices;      // what Embree sees (for the rare near-edge hits)
     std::vector<std::array<uint32_t, 3>> triangles;
   };
   void attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface);
   bool trace(RTCRayHit& rh, RTCIntersectContext& ctx, ray_hit& hit) const;
+  static void mark_sharp_faces(geometry_record& rec);
 
   RTCDevice device_ = nullptr;
   RTCScene rtc_scene_ = nullptr;
