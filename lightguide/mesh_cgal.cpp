@@ -88,8 +88,9 @@ triangle_mesh mesh_difference(const triangle_mesh& a, const triangle_mesh& b) {
   for (const auto& r : b.roles) b_ids.push_back(result.role_index(r));
 
   surface_mesh ma, mb;
-  role_map ra = ma.add_property_map<face_index, int>("f:lg_role", -1).first;
-  role_map rb = mb.add_property_map<face_index, int>("f:lg_role", -1).first;
+  auto [ra, ra_new] = ma.add_property_map<face_index, int>("f:lg_role", -1);
+  auto [rb, rb_new] = mb.add_property_map<face_index, int>("f:lg_role", -1);
+  if (!ra_new || !rb_new) throw mesh_boolean_error("boolean: the role property map exists already");
   if (!to_surface_mesh(a, ma, &ra, a_ids))
     throw mesh_boolean_error("boolean: the solid is not a manifold mesh");
   if (!to_surface_mesh(b, mb, &rb, b_ids))
@@ -112,8 +113,9 @@ triangle_mesh mesh_difference(const triangle_mesh& a, const triangle_mesh& b) {
   if (pmp::does_self_intersect(ma))
     throw mesh_boolean_error("boolean: the result intersects itself (rounding of new vertices)");
 
-  ma.collect_garbage();
-  ra = ma.property_map<face_index, int>("f:lg_role").first;
+  ma.collect_garbage();  // compacts indices and the property maps with them
+  const auto [roles, found] = ma.property_map<face_index, int>("f:lg_role");
+  if (!found) throw mesh_boolean_error("boolean: the role property map was lost");
   result.positions.reserve(ma.number_of_vertices());
   for (auto v : ma.vertices()) {
     const auto& p = ma.point(v);
@@ -127,7 +129,7 @@ triangle_mesh mesh_difference(const triangle_mesh& a, const triangle_mesh& b) {
       t[k++] = uint32_t(v.idx());
     }
     if (k != 3) throw mesh_boolean_error("boolean: the result has a degenerate face");
-    const int role = ra[f];
+    const int role = roles[f];
     if (role < 0) throw mesh_boolean_error("boolean: a face of the result lost its surface role");
     result.add_triangle(t[0], t[1], t[2], uint16_t(role));
   }
