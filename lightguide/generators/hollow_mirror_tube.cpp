@@ -28,6 +28,7 @@
 // {"id": "pipe", "type": "hollow_mirror_tube", "material": "silver", "radius": 150,
 //  "path": [{"straight": 1000}, {"bend": {"radius": 400, "angle_deg": 90}}, {"straight": 800}]}
 #include <cmath>
+#include <cstdio>
 
 #include "lightguide/generators.h"
 
@@ -79,6 +80,12 @@ std::vector<Eigen::Vector2d> outline(const hollow_tube_settings& s) {
   return p;
 }
 
+std::string mm_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
 end_cap parse_cap(const spec_node& caps, const std::string& key) {
   const std::string v = caps.string(key, "open");
   if (v == "open") return end_cap::open;
@@ -110,9 +117,8 @@ void hollow_tube_settings::check() const {
                                            0.5 * height * std::abs(std::sin(phi))
                                      : radius;
     if (!(st.bend_radius > reach))
-      throw settings_error(at + "/bend/radius",
-                           "must exceed the section's half-extent towards the bend (" +
-                               std::to_string(reach) + " mm), got " + std::to_string(st.bend_radius));
+      throw settings_error(at + "/bend/radius", "must exceed the section's half-extent towards the bend (" +
+                                                    mm_text(reach) + " mm), got " + mm_text(st.bend_radius));
   }
 }
 

@@ -57,6 +57,12 @@ namespace {
 
 constexpr double min_wall = 0.01;  // mm of material kept between holes and faces
 
+std::string mm(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
 // Removes roles no face uses (e.g. the tool caps outside the guide).
 void drop_empty_roles(triangle_mesh& m) {
   std::vector<int> used(m.roles.size(), 0), remap(m.roles.size(), -1);
@@ -188,17 +194,16 @@ void perforated_guide_settings::check() const {
     if (!(h.diameter > 0.0)) throw settings_error("/holes", std::string(where) + ": diameter must be > 0");
     if (std::abs(offset) + 0.5 * h.diameter > df.half_across - min_wall)
       throw settings_error("/holes", std::string(where) + " does not fit across the face (half-width " +
-                                         std::to_string(df.half_across) + " mm, offset " +
-                                         std::to_string(offset) + " mm)");
+                                         mm(df.half_across) + " mm, offset " + mm(offset) + " mm)");
     if (!through && !(h.depth > 0.0 && h.depth < df.extent - min_wall))
       throw settings_error("/holes", std::string(where) + ": depth must be in (0, " +
-                                         std::to_string(df.extent - min_wall) + ") mm, got " +
-                                         std::to_string(h.depth) + " (or use through)");
+                                         mm(df.extent - min_wall) + ") mm, got " + mm(h.depth) +
+                                         " (or use through)");
     if (h.z - 0.5 * h.diameter < min_wall || h.z + 0.5 * h.diameter > length - min_wall)
       throw settings_error("/holes", std::string(where) + " cuts the entrance or end face");
     if (k > 0 && h.z - holes[k - 1].z < 0.5 * (h.diameter + holes[k - 1].diameter) + min_wall)
       throw settings_error("/holes", std::string(where) + " overlaps the previous hole (z = " +
-                                         std::to_string(holes[k - 1].z) + " mm): fewer or smaller holes");
+                                         mm(holes[k - 1].z) + " mm): fewer or smaller holes");
   }
 }
 
