@@ -94,9 +94,11 @@ run_report reduce_run(const run_record& r) {
   json detectors = json::object();
   for (size_t i = 0; i < r.detectors.size(); ++i) {
     const auto& d = r.detectors[i];
-    detector_stats hist = reduce_detector(d, t.detectors[i], t, r.emitted_lm);
+    const bool has_photons = t.ledger.emitted > 0;  // not for the path tracer
+    detector_stats hist =
+        has_photons ? reduce_detector(d, t.detectors[i], t, r.emitted_lm) : detector_stats{};
     json hist_json = detector_json(hist, d);
-    hist_json["photons"] = t.detectors[i].total();
+    if (has_photons) hist_json["photons"] = t.detectors[i].total();
     if (r.sppm) {
       const sppm_image& img = r.sppm->detectors[i];
       std::vector<estimate> cells(img.value.size());
@@ -105,9 +107,9 @@ run_report reduce_run(const run_record& r) {
           d.id, std::move(cells),
           {r.sppm->detector_flux_lm[i], r.sppm->detector_flux_stderr_lm[i]}, r.emitted_lm);
       json j = detector_json(s, d);
-      j["estimator"] = "sppm";
+      j["estimator"] = r.method;
       // The same photons binned by cell: an independent check of the SPPM estimate.
-      j["histogram"] = hist_json;
+      if (has_photons) j["histogram"] = hist_json;
       detectors[d.id] = j;
       rep.detectors.push_back(std::move(s));
     } else {
@@ -153,12 +155,14 @@ run_report reduce_run(const run_record& r) {
       {"photons_requested", t.photons_requested},
       {"seed", r.seed},
       {"batches", t.batches},
-      {"ledger", ledger},
+      {"ledger", L.emitted > 0 ? ledger : json(nullptr)},
       {"detectors", detectors},
       {"cameras", cameras},
       {"resolved_spec", r.resolved_spec},
   };
-  if (r.sppm) {
+  if (r.sppm && r.method == "path") {
+    rep.summary["path"] = {{"passes_done", r.sppm->passes_done}};
+  } else if (r.sppm) {
     rep.summary["sppm"] = {{"passes_done", r.sppm->passes_done},
                            {"initial_radius_mm", r.sppm->initial_radius_mm},
                            {"initial_cone_deg", r.sppm->initial_cone_deg}};

@@ -4,6 +4,7 @@
 //   lightguide mesh SPEC -o FILE [--detectors]   (cli/mesh_command.cpp)
 // Exit codes: 0 success, 1 runtime failure, 2 bad spec or bad arguments.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -19,13 +20,16 @@ constexpr int exit_spec_error = 2;
 
 void print_table(const lg::run_record& r, const lg::run_report& rep, const std::string& dir) {
   const auto& L = rep.summary["ledger"];
-  std::printf("%s: %s, %llu photons in %.2f s (%s)\n", r.spec_name.c_str(), r.method.c_str(),
-              (unsigned long long)r.result.ledger.emitted, r.result.seconds,
-              r.result.complete ? "complete" : "INCOMPLETE");
-  std::printf("  emitted %.6g lm = detected %.6g + absorbed %.6g + escaped %.6g + terminated %.6g\n",
-              L["emitted_lm"].get<double>(), L["detected_lm"].get<double>(),
-              L["absorbed_lm"].get<double>(), L["escaped_lm"].get<double>(),
-              L["terminated_lm"].get<double>());
+  const std::string work = r.method == "path"
+                               ? std::to_string(r.sppm->passes_done) + " passes"
+                               : std::to_string(r.result.ledger.emitted) + " photons";
+  std::printf("%s: %s, %s in %.2f s (%s)\n", r.spec_name.c_str(), r.method.c_str(), work.c_str(),
+              r.result.seconds, r.result.complete ? "complete" : "INCOMPLETE");
+  if (!L.is_null())
+    std::printf("  emitted %.6g lm = detected %.6g + absorbed %.6g + escaped %.6g + terminated %.6g\n",
+                L["emitted_lm"].get<double>(), L["detected_lm"].get<double>(),
+                L["absorbed_lm"].get<double>(), L["escaped_lm"].get<double>(),
+                L["terminated_lm"].get<double>());
   if (!rep.detectors.empty()) {
     std::printf("  %-20s %12s %18s %12s %12s %12s\n", "detector", "flux_lm", "efficiency",
                 "mean_lux", "min_lux", "max_lux");
@@ -50,10 +54,10 @@ int run_command(const std::string& spec, const std::string& out, std::optional<u
     auto& p = d.solver.sppm;
     p.photons_per_pass = std::max<uint64_t>(1, (*photons + uint64_t(p.passes) - 1) / uint64_t(p.passes));
   }
-  if (seed) d.solver.seed = d.solver.sppm.seed = *seed;
-  if (threads) d.solver.threads = d.solver.sppm.threads = *threads;
+  if (seed) d.solver.seed = d.solver.sppm.seed = d.solver.path.seed = *seed;
+  if (threads) d.solver.threads = d.solver.sppm.threads = d.solver.path.threads = *threads;
 
-  lg::progress_bar bar(!quiet, d.solver.method == lg::solver_method::sppm ? "passes" : "photons");
+  lg::progress_bar bar(!quiet, d.solver.method == lg::solver_method::forward ? "photons" : "passes");
   lg::run_record rec;
   rec.spec_name = d.name;
   rec.spec_file = spec;
@@ -78,6 +82,34 @@ int run_command(const std::string& spec, const std::string& out, std::optional<u
     ts.batches = d.solver.batches;
     ts.progress = [&](uint64_t done, uint64_t total) { bar.update(done, total); };
     rec.result = lg::trace_photons(*d.scn, ts);
+  } else if (d.solver.method == lg::solver_method::path) {
+    rec.method = "path";
+    lg::path_settings ps = d.solver.path;
+    ps.progress = [&](int done, int total) { bar.update(uint64_t(done), uint64_t(total)); };
+    const lg::path_result pr = lg::run_path_tracer(*d.scn, ps);
+    // Same shape as the SPPM output; cells of a path-traced detector are independent.
+    lg::sppm_result as;
+    as.passes_done = pr.passes_done;
+    as.complete = pr.complete;
+    as.seconds = pr.seconds;
+    as.detectors = pr.detectors;
+    as.cameras = pr.cameras;
+    for (size_t i = 0; i < pr.detectors.size(); ++i) {
+      const double cell_m2 = rec.detectors[i].cell_area_mm2() * 1e-6;
+      double f = 0.0, var = 0.0;
+      for (size_t k = 0; k < pr.detectors[i].value.size(); ++k) {
+        f += pr.detectors[i].value[k] * cell_m2;
+        var += std::pow(pr.detectors[i].stderr_[k] * cell_m2, 2);
+      }
+      as.detector_flux_lm.push_back(f);
+      as.detector_flux_stderr_lm.push_back(std::sqrt(var));
+    }
+    as.photons.complete = pr.complete;
+    as.photons.seconds = pr.seconds;
+    as.photons.segments = pr.segments;
+    as.photons.detectors.resize(rec.detectors.size());
+    rec.sppm = std::move(as);
+    rec.result = rec.sppm->photons;
   } else {
     rec.method = "sppm";
     lg::sppm_settings ss = d.solver.sppm;

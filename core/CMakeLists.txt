@@ -9,6 +9,7 @@ add_library(lightguide_core
   materials/lambertian.cpp
   materials/mirror.cpp
   mesh.cpp
+  path_tracer.cpp
   photon_tracer.cpp
   png_image.cpp
   sampling.cpp

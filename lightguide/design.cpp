@@ -59,23 +59,45 @@ design load_design_from_text(const std::string& text, const std::string& file,
     s.method = solver_method::sppm;
   else if (method == "forward")
     s.method = solver_method::forward;
+  else if (method == "path")
+    s.method = solver_method::path;
   else
-    solver.fail_key("method", "unknown method '" + method + "' (valid: sppm, forward)");
-  s.photons = uint64_t(solver.integer_in("photons", int64_t(s.photons), 1, 1'000'000'000'000));
+    solver.fail_key("method", "unknown method '" + method + "' (valid: sppm, forward, path)");
   s.seed = uint64_t(solver.integer_in("seed", int64_t(s.seed), 0, INT64_MAX));
   s.threads = int(solver.integer_in("threads", s.threads, 0, 1024));
-  s.max_bounces = int(solver.integer_in("max_bounces", s.max_bounces, 1, 100'000'000));
-  s.batches = int(solver.integer_in("batches", s.batches, 2, 1024));
-  if (uint64_t(s.batches) > s.photons)
-    solver.fail_key("batches", "must not exceed the photon count (" + std::to_string(s.photons) + ")");
+  if (s.method == solver_method::path) {
+    for (const char* key : {"photons", "max_bounces", "batches"})
+      if (solver.has(key)) solver.fail_key(key, "is a photon setting; method 'path' traces none");
+  } else {
+    s.photons = uint64_t(solver.integer_in("photons", int64_t(s.photons), 1, 1'000'000'000'000));
+    s.max_bounces = int(solver.integer_in("max_bounces", s.max_bounces, 1, 100'000'000));
+    s.batches = int(solver.integer_in("batches", s.batches, 2, 1024));
+    if (uint64_t(s.batches) > s.photons)
+      solver.fail_key("batches", "must not exceed the photon count (" + std::to_string(s.photons) + ")");
+  }
 
   sppm_settings& p = s.sppm;
-  const bool sppm = s.method == solver_method::sppm;
+  const bool sppm = s.method == solver_method::sppm, path = s.method == solver_method::path;
   const auto sppm_only = [&](const char* key) {
     if (!sppm && solver.has(key)) solver.fail_key(key, "is an sppm setting; method is '" + method + "'");
     return sppm;
   };
-  if (sppm_only("passes")) p.passes = int(solver.integer_in("passes", p.passes, 1, 1'000'000));
+  const auto path_only = [&](const char* key) {
+    if (!path && solver.has(key)) solver.fail_key(key, "is a path setting; method is '" + method + "'");
+    return path;
+  };
+  if (path) {
+    path_settings& q = s.path;
+    q.passes = int(solver.integer_in("passes", q.passes, 1, 1'000'000));
+    q.time_limit_s = solver.number_in("time_limit_s", 0.0, 0.0, HUGE_VAL);
+    q.seed = s.seed;
+    q.threads = s.threads;
+  } else if (sppm_only("passes")) {
+    p.passes = int(solver.integer_in("passes", p.passes, 1, 1'000'000));
+  }
+  if (path_only("samples_per_pass"))
+    s.path.samples_per_pass = int(solver.integer_in("samples_per_pass", 1, 1, 1'000'000));
+  if (path_only("max_depth")) s.path.max_depth = int(solver.integer_in("max_depth", 1000, 1, 1'000'000));
   if (sppm_only("photons_per_pass")) {
     if (solver.has("photons_per_pass") && solver.has("photons"))
       solver.fail_key("photons_per_pass", "give photons or photons_per_pass, not both");
@@ -91,14 +113,14 @@ design load_design_from_text(const std::string& text, const std::string& file,
     p.initial_cone_deg = solver.number_in("initial_cone_deg", std::nullopt, 0.0, 90.0, true, true);
   if (sppm_only("max_specular_depth"))
     p.max_specular_depth = int(solver.integer_in("max_specular_depth", p.max_specular_depth, 1, 100000));
-  if (sppm_only("time_limit_s")) p.time_limit_s = solver.number_in("time_limit_s", 0.0, 0.0, HUGE_VAL);
+  if (!path && sppm_only("time_limit_s")) p.time_limit_s = solver.number_in("time_limit_s", 0.0, 0.0, HUGE_VAL);
   if (sppm_only("cone_gathering")) p.cone_gathering = solver.boolean("cone_gathering", true);
   p.seed = s.seed;
   p.threads = s.threads;
   p.max_bounces = s.max_bounces;
   p.batches = s.batches;
-  if (!sppm && !d.scn->cameras().empty())
-    root.fail_key("detectors", "luminance cameras need method 'sppm'");
+  if (s.method == solver_method::forward && !d.scn->cameras().empty())
+    root.fail_key("detectors", "luminance cameras need method 'sppm' or 'path'");
 
   report_unknown_keys(*ctx);
   d.scn->commit();

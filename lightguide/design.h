@@ -13,13 +13,15 @@
 #include <string>
 
 #include "core/scene.h"
+#include "core/path_tracer.h"
 #include "core/sppm.h"
 #include "lightguide/spec_node.h"
 
 namespace lg {
 
 // Solver keys, with their defaults in one place (sppm_settings holds the SPPM ones).
-//   method              string   "sppm"   sppm | forward (histogram photon tracer)
+//   method              string   "sppm"   sppm | forward (histogram photon tracer) | path (eye
+//                                         path tracer with next-event estimation, to compare)
 //   photons             integer  1000000  total photons: forward traces them; sppm splits
 //                                         them over its passes unless photons_per_pass is set
 //   seed                integer  1        >= 0; same spec and seed, same result
@@ -35,7 +37,10 @@ namespace lg {
 //   max_specular_depth  integer  8        >= 1: specular vertices before the cone estimate
 //   time_limit_s        number   0        >= 0, 0 = none: stop after the pass that crosses it
 //   cone_gathering      boolean  true     false drops paths at the depth limit (pbrt-v4 SPPM)
-enum class solver_method { sppm, forward };
+//   samples_per_pass    integer  1        path: samples per pixel or detector cell per pass
+//   max_depth           integer  1000     path: vertices per eye path (Russian roulette too)
+// passes and time_limit_s apply to path as well.
+enum class solver_method { sppm, forward, path };
 
 struct solver_settings {
   solver_method method = solver_method::sppm;
@@ -45,6 +50,7 @@ struct solver_settings {
   int max_bounces = 10'000;
   int batches = 16;
   sppm_settings sppm;  // passes, photons_per_pass, kernels, depth, time limit
+  path_settings path;  // passes, samples_per_pass, max_depth, time limit
 };
 
 struct design {

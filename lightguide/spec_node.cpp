@@ -52,10 +52,16 @@ json parse_spec_text(const std::string& text, const std::string& file) {
     std::string reason = what;
     if (auto p = what.find(": ", colon == std::string::npos ? 0 : colon); p != std::string::npos)
       reason = what.substr(p + 2);
+    // Show at most 100 characters of the line around the column.
+    size_t from = line_start, to = line_end;
+    if (to - from > 100) {
+      from = std::max(line_start, line_start + column - 1 >= 50 + line_start ? line_start + column - 1 - 50 : line_start);
+      to = std::min(line_end, from + 100);
+    }
     std::ostringstream msg;
     msg << file << ":" << line << ":" << column << ": malformed JSON: " << reason << "\n  "
-        << text.substr(line_start, line_end - line_start) << "\n  "
-        << std::string(column > 0 ? column - 1 : 0, ' ') << "^";
+        << text.substr(from, to - from) << "\n  "
+        << std::string(line_start + column - 1 - from, ' ') << "^";
     throw spec_error(msg.str());
   }
 }

@@ -28,6 +28,14 @@ class lambertian_disc final : public source {
     return t > 0.0 && t < t_max && (o + t * d - c_).squaredNorm() <= r_ * r_;
   }
   double luminance_cd_m2() const override { return flux_lm() / (pi * pi * r_ * r_ * 1e-6); }
+  bool sample_emitter(pcg32& rng, emitter_sample& out) const override {
+    const double u1 = rng.uniform(), u2 = rng.uniform();
+    const Eigen::Vector2d d = sample_uniform_disc(u1, u2) * r_;
+    out.y = c_ + f_.s * d.x() + f_.t * d.y();
+    out.n = f_.n;
+    out.pdf_area = 1.0 / (pi * r_ * r_);
+    return true;
+  }
   std::string to_string() const override {
     char b[160];
     std::snprintf(b, sizeof b, "lambertian_disc[%g lm, r=%g mm at (%g, %g, %g)]", flux_lm(), r_,
@@ -60,6 +68,13 @@ class lambertian_rect final : public source {
     return std::abs(q.dot(f_.s)) <= 0.5 * w_ && std::abs(q.dot(f_.t)) <= 0.5 * h_;
   }
   double luminance_cd_m2() const override { return flux_lm() / (pi * w_ * h_ * 1e-6); }
+  bool sample_emitter(pcg32& rng, emitter_sample& out) const override {
+    const double x = (rng.uniform() - 0.5) * w_, y = (rng.uniform() - 0.5) * h_;
+    out.y = c_ + f_.s * x + f_.t * y;
+    out.n = f_.n;
+    out.pdf_area = 1.0 / (w_ * h_);
+    return true;
+  }
   std::string to_string() const override {
     char b[160];
     std::snprintf(b, sizeof b, "lambertian_rect[%g lm, %g x %g mm at (%g, %g, %g)]", flux_lm(), w_,

@@ -27,16 +27,30 @@ class surface_emitter final : public source {
   }
 
   emission sample(pcg32& rng) const override {
-    const double u = rng.uniform() * area_;
-    const size_t i = std::min<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin(),
-                                      tris_.size() - 1);
-    double b1 = rng.uniform(), b2 = rng.uniform();
-    if (b1 + b2 > 1.0) b1 = 1.0 - b1, b2 = 1.0 - b2;  // fold the square onto the triangle
-    const auto& t = tris_[i];
-    const vec3 p = t[0] + b1 * (t[1] - t[0]) + b2 * (t[2] - t[0]);
+    size_t i;
+    const vec3 p = sample_point(rng, i);
     const double u3 = rng.uniform(), u4 = rng.uniform();
     const vec3 d = frame(normals_[i]).to_world(sample_cosine_hemisphere(u3, u4)).normalized();
     return {scene::offset_origin(p, normals_[i], normals_[i]), d};
+  }
+
+  bool sample_emitter(pcg32& rng, emitter_sample& out) const override {
+    size_t i;
+    out.y = sample_point(rng, i);
+    out.n = normals_[i];
+    out.pdf_area = 1.0 / area_;
+    return true;
+  }
+
+  // A point uniformly on the triangles (by area); i receives the triangle.
+  vec3 sample_point(pcg32& rng, size_t& i) const {
+    const double u = rng.uniform() * area_;
+    i = std::min<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin(),
+                         tris_.size() - 1);
+    double b1 = rng.uniform(), b2 = rng.uniform();
+    if (b1 + b2 > 1.0) b1 = 1.0 - b1, b2 = 1.0 - b2;  // fold the square onto the triangle
+    const auto& t = tris_[i];
+    return t[0] + b1 * (t[1] - t[0]) + b2 * (t[2] - t[0]);
   }
 
   vec3 reference_point() const override {

@@ -70,7 +70,20 @@ TEST_P(example_run, runs_with_closed_ledger_and_complete_outputs) {
   const double sum = L["detected_lm"].get<double>() + L["absorbed_lm"].get<double>() +
                      L["escaped_lm"].get<double>() + L["terminated_lm"].get<double>();
   EXPECT_NEAR(sum, emitted, 1e-9 * emitted);
-  ASSERT_FALSE(s["detectors"].empty());
+  ASSERT_FALSE(s["detectors"].empty() && s["cameras"].empty());
+  for (const auto& [id, c] : s["cameras"].items()) {
+    for (const char* ext : {".csv", ".exr", ".png"})
+      EXPECT_TRUE(fs::exists(out / (id + ext))) << id << ext;
+    EXPECT_GE(c["min_cd_m2"].get<double>(), 0.0);
+    EXPECT_LE(c["min_cd_m2"].get<double>(), c["mean_cd_m2"].get<double>());
+    EXPECT_LE(c["mean_cd_m2"].get<double>(), c["max_cd_m2"].get<double>());
+    std::istringstream csv(read_text(out / (id + ".csv")));
+    std::string line;
+    int rows = 0;
+    while (std::getline(csv, line))
+      if (!line.empty() && line[0] != '#' && line.rfind("px,", 0) != 0) ++rows;
+    EXPECT_EQ(rows, c["pixels"][0].get<int>() * c["pixels"][1].get<int>());
+  }
   for (const auto& [id, d] : s["detectors"].items()) {
     EXPECT_TRUE(fs::exists(out / (id + ".csv"))) << id;
     EXPECT_TRUE(fs::exists(out / (id + ".exr"))) << id;
