@@ -338,5 +338,43 @@ TEST(hollow_tube_transmission, rectangular_collimated_matches_per_axis_formula) 
   EXPECT_EQ(res.ledger.escaped, 0u);
 }
 
+// ---- Closed ideal-mirror tube with bends: efficiency 1, no leaks ------------------------------
+
+// R = 1 wall and entrance cap, absorbing exit cap: every photon must end at the exit cap (or
+// hit the bounce cap); one that leaks through the wall escapes.
+//
+// DISABLED: fails on core since 630c005 (2776 of 50000 photons escape from the circular tube,
+// 4 from the rectangular one). scene::trace projects the hit point onto the triangle's plane as
+// p -= (ng.p - d) ng with ng Embree's float normal but d = n.v0 from the double normal: the
+// mismatch (ng - n).v0 moves p up to 5e-4 mm off the plane at 200-400 mm from the origin, more
+// than the 4e-4 mm ray offset, so the reflected ray starts behind the wall and escapes. With the
+// projection done with one normal (p -= ((p - v0).n) n) no photon escapes in 20000. Enable once
+// core projects consistently.
+TEST(hollow_tube_transmission, DISABLED_closed_ideal_mirror_tube_with_bends_delivers_everything) {
+  for (const char* section : {R"("radius": 40, "segments": 128)", R"("width": 60, "height": 30)"}) {
+    const std::string text = std::string(R"({"name": "closed tube",
+      "materials": {"ideal": {"type": "mirror", "reflectance": 1}},
+      "geometry": [{"id": "pipe", "type": "hollow_mirror_tube", "material": "ideal", )") + section + R"(,
+        "path": [{"straight": 200}, {"bend": {"radius": 150, "angle_deg": 90, "direction_deg": 30}},
+                 {"straight": 100}, {"bend": {"radius": 100, "angle_deg": 120, "direction_deg": 90}},
+                 {"straight": 50}],
+        "end_caps": {"entrance": "mirror", "exit": "absorber"}}],
+      "sources": [{"type": "lambertian_disc", "flux_lm": 1, "center": [0, 0, 1], "normal": [0, 0, 1], "radius": 10}],
+      "solver": {"method": "forward", "photons": 50000, "seed": )" + std::to_string(test::test_seed() >> 1) + "}}";
+    const design d = load_design_from_text(text, "closed.json", ".");
+    trace_settings t;
+    t.photons = d.solver.photons;
+    t.seed = d.solver.seed;
+    const trace_result r = trace_photons(*d.scn, t);
+    const uint64_t at_exit = r.ledger.absorbed_surface[d.scn->find_material("pipe/absorber")];
+    std::printf("  closed bent tube (%s): %llu of %llu at the exit cap, %llu terminated, %llu escaped\n", section,
+                (unsigned long long)at_exit, (unsigned long long)r.ledger.emitted,
+                (unsigned long long)r.ledger.terminated, (unsigned long long)r.ledger.escaped);
+    EXPECT_EQ(r.ledger.escaped, 0u);
+    EXPECT_EQ(at_exit + r.ledger.terminated, r.ledger.emitted);
+    EXPECT_TRUE(r.ledger.closes());
+  }
+}
+
 }  // namespace
 }  // namespace lg
