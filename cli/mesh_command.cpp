@@ -18,7 +18,8 @@ struct mesh_options {
 
 std::string vec_text(const json& v) {
   char b[128];
-  std::snprintf(b, sizeof b, "(%.6g, %.6g, %.6g)", v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  std::snprintf(b, sizeof b, "(%.6g, %.6g, %.6g)", v[0].get<double>(), v[1].get<double>(),
+                v[2].get<double>());
   return b;
 }
 
@@ -68,7 +69,8 @@ int run_mesh(const mesh_options& o) {
   for (const json& g : geometry) {
     if (!g.is_object() || !g.contains("derived")) continue;
     const json& dv = g["derived"];
-    std::printf("  %s (%s):", g.value("id", std::string()).c_str(), g.value("type", std::string()).c_str());
+    std::printf("  %s (%s):", g.value("id", std::string()).c_str(),
+                g.value("type", std::string()).c_str());
     if (dv.contains("exit_center"))
       std::printf(" exit plane at %s, axis %s;", vec_text(dv["exit_center"]).c_str(),
                   vec_text(dv["exit_axis"]).c_str());
@@ -79,8 +81,8 @@ int run_mesh(const mesh_options& o) {
                   dv["direct_half_angle_deg"].get<double>());
     for (const auto& [id, p] : dv["parts"].items())
       if (p.contains("volume_mm3"))
-        std::printf(" %s volume %.6g mm^3, area %.6g mm^2;", id.c_str(), p["volume_mm3"].get<double>(),
-                    p["area_mm2"].get<double>());
+        std::printf(" %s volume %.6g mm^3, area %.6g mm^2;", id.c_str(),
+                    p["volume_mm3"].get<double>(), p["area_mm2"].get<double>());
     std::printf("\n");
   }
   return 0;
@@ -92,7 +94,8 @@ mesh_subcommand add_mesh_command(CLI::App& parent) {
   auto opts = std::make_shared<mesh_options>();
   CLI::App* app = parent.add_subcommand("mesh", "write the generated geometry as a mesh file");
   app->add_option("spec", opts->spec, "design spec (JSON)")->required();
-  app->add_option("-o,--output", opts->out, "mesh file: .obj (groups per id/role), .ply or .stl")->required();
+  app->add_option("-o,--output", opts->out, "mesh file: .obj (groups per id/role), .ply or .stl")
+      ->required();
   app->add_flag("--detectors", opts->detectors, "add the detector rectangles");
   return {app, [opts] { return run_mesh(*opts); }};
 }

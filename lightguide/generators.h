@@ -51,7 +51,8 @@ struct generated_geometry {
   }
   bool plain = false;
   std::vector<generated_part> parts;
-  json derived = json::object();  // computed facts (exit frame, hole list, ...) for the resolved spec
+  json derived =
+      json::object();  // computed facts (exit frame, hole list, ...) for the resolved spec
 };
 
 // A settings check failed. key is a JSON pointer relative to the entry ("/path/1/bend/radius").
@@ -63,13 +64,18 @@ class settings_error : public std::invalid_argument {
 };
 
 // A position and orthonormal frame: z along the guide axis, y the cross-section's "up".
-inline json json_vec3(const vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+inline json json_vec3(const vec3& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
 
 struct guide_frame {
   vec3 origin = vec3::Zero();
   vec3 x = vec3::UnitX(), y = vec3::UnitY(), z = vec3::UnitZ();
-  vec3 to_world(const vec3& local) const { return origin + x * local.x() + y * local.y() + z * local.z(); }
-  static guide_frame from(const vec3& origin, const vec3& axis, const vec3& up);  // throws if parallel
+  vec3 to_world(const vec3& local) const {
+    return origin + x * local.x() + y * local.y() + z * local.z();
+  }
+  static guide_frame from(const vec3& origin, const vec3& axis,
+                          const vec3& up);  // throws if parallel
 };
 
 // ---- hollow_mirror_tube (generators/hollow_mirror_tube.cpp) ------------------------------------
@@ -85,11 +91,11 @@ enum class end_cap { open, mirror, absorber };
 
 struct hollow_tube_settings {
   bool rectangular = false;
-  double radius = 0.0;                 // circular section
-  double width = 0.0, height = 0.0;    // rectangular section (local x, y)
-  std::vector<tube_path_step> path;    // "length" is one straight step
-  int segments = 256;                  // polygon sides of a circular section
-  double bend_step_deg = 2.0;          // largest angle between rings in a bend
+  double radius = 0.0;               // circular section
+  double width = 0.0, height = 0.0;  // rectangular section (local x, y)
+  std::vector<tube_path_step> path;  // "length" is one straight step
+  int segments = 256;                // polygon sides of a circular section
+  double bend_step_deg = 2.0;        // largest angle between rings in a bend
   end_cap entrance_cap = end_cap::open, exit_cap = end_cap::open;
   vec3 origin = vec3::Zero(), axis = vec3::UnitZ(), up = vec3::UnitY();
   void check() const;
@@ -114,12 +120,18 @@ struct prism_pipe_settings {
   double apex_deg = 90.0;
   int length_segments = 1;
   vec3 origin = vec3::Zero(), axis = vec3::UnitZ(), up = vec3::UnitY();
-  struct end_mirror_t { double gap = 0.5; };
+  struct end_mirror_t {
+    double gap = 0.5;
+  };
   struct extractor_t {
-    double azimuth_deg = 270.0, width_deg = 20.0, gap = 0.1, start = 0.0, end = -1.0;  // end < 0: length
+    double azimuth_deg = 270.0, width_deg = 20.0, gap = 0.1, start = 0.0,
+           end = -1.0;  // end < 0: length
     int segments = 8;
   };
-  struct jacket_t { double azimuth_deg = 90.0, coverage_deg = 180.0, gap = 1.0; int segments = 180; };
+  struct jacket_t {
+    double azimuth_deg = 90.0, coverage_deg = 180.0, gap = 1.0;
+    int segments = 180;
+  };
   std::optional<end_mirror_t> end_mirror;
   std::optional<extractor_t> extractor;
   std::optional<jacket_t> jacket;
@@ -159,8 +171,12 @@ struct perforated_guide_settings {
   bool through = false;
   int hole_segments = 32;
   std::vector<hole_spec> holes;  // resolved positions, sorted along z
-  struct back_reflector_t { double gap = 0.5; };
-  struct end_mirror_t { double gap = 0.1; };
+  struct back_reflector_t {
+    double gap = 0.5;
+  };
+  struct end_mirror_t {
+    double gap = 0.1;
+  };
   std::optional<back_reflector_t> back_reflector;
   std::optional<end_mirror_t> end_mirror;
   void check() const;
@@ -184,7 +200,7 @@ struct parabolic_settings {
   double aperture_radius = 0.0;  // mm, the rim
   double inner_radius = 0.0;     // mm, opening around the vertex (2 f: cut at the focal plane)
   int segments = 128;            // around
-  int rings = 64;                // from the inner edge to the rim, evenly in angle seen from the focus
+  int rings = 64;  // from the inner edge to the rim, evenly in angle seen from the focus
   vec3 focus = vec3::Zero(), axis = vec3::UnitZ(), up = vec3::UnitY();  // axis: beam direction
   void check() const;
   double rim_height() const;  // rim plane, along the axis from the focus

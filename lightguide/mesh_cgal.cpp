@@ -27,7 +27,8 @@ bool to_surface_mesh(const triangle_mesh& m, surface_mesh& out, role_map* roles,
                      const std::vector<int>& role_ids) {
   std::vector<surface_mesh::Vertex_index> v;
   v.reserve(m.positions.size());
-  for (const vec3& p : m.positions) v.push_back(out.add_vertex(kernel::Point_3(p.x(), p.y(), p.z())));
+  for (const vec3& p : m.positions)
+    v.push_back(out.add_vertex(kernel::Point_3(p.x(), p.y(), p.z())));
   for (size_t f = 0; f < m.triangles.size(); ++f) {
     const auto& t = m.triangles[f];
     const face_index fi = out.add_face(v[t[0]], v[t[1]], v[t[2]]);
@@ -49,7 +50,9 @@ struct role_visitor : public pmp::Corefinement::Default_visitor<surface_mesh> {
   void before_subface_creations(face_index f_old, surface_mesh& tm) {
     s->current = s->maps.at(&tm)[f_old];
   }
-  void after_subface_created(face_index f_new, surface_mesh& tm) { s->maps.at(&tm)[f_new] = s->current; }
+  void after_subface_created(face_index f_new, surface_mesh& tm) {
+    s->maps.at(&tm)[f_new] = s->current;
+  }
   void after_face_copy(face_index f_src, const surface_mesh& src, face_index f_tgt,
                        surface_mesh& tgt) {
     s->maps.at(&tgt)[f_tgt] = s->maps.at(&src)[f_src];
@@ -108,7 +111,9 @@ triangle_mesh mesh_difference(const triangle_mesh& a, const triangle_mesh& b) {
   } catch (const pmp::Corefinement::Self_intersection_exception&) {
     throw mesh_boolean_error("boolean: corefinement found self-intersections");
   }
-  if (!ok) throw mesh_boolean_error("boolean: CGAL could not compute the difference (non-manifold result)");
+  if (!ok)
+    throw mesh_boolean_error(
+        "boolean: CGAL could not compute the difference (non-manifold result)");
   if (!CGAL::is_closed(ma)) throw mesh_boolean_error("boolean: the result is not closed");
   if (pmp::does_self_intersect(ma))
     throw mesh_boolean_error("boolean: the result intersects itself (rounding of new vertices)");

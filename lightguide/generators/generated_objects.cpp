@@ -17,7 +17,8 @@ guide_frame guide_frame::from(const vec3& origin, const vec3& axis, const vec3& 
   f.origin = origin;
   f.z = axis.normalized();
   const vec3 y = up - f.z * f.z.dot(up);
-  if (!(y.norm() > 1e-9 * up.norm())) throw std::invalid_argument("up must not be parallel to the axis");
+  if (!(y.norm() > 1e-9 * up.norm()))
+    throw std::invalid_argument("up must not be parallel to the axis");
   f.y = y.normalized();
   f.x = f.y.cross(f.z);
   return f;
@@ -51,11 +52,13 @@ void add_generated_geometry(const spec_node& entry, const std::string& id, const
   int absorber = -1;
   const auto resolve = [&](const material_source& src, const std::string& object_id) {
     switch (src.from) {
-      case material_source::kind::entry: return entry_material;
+      case material_source::kind::entry:
+        return entry_material;
       case material_source::kind::absorber:
         if (absorber < 0) absorber = st.scn.add_material(id + "/absorber", make_absorber());
         return resolved_material{absorber, std::nullopt, ""};
-      case material_source::kind::key: break;
+      case material_source::kind::key:
+        break;
     }
     spec_node owner = entry;
     for (const std::string& k : src.path) owner = owner.child(k);
@@ -94,7 +97,8 @@ void add_generated_geometry(const spec_node& entry, const std::string& id, const
         if (r < 0) {
           std::string valid;
           for (const auto& n : part.mesh.roles) valid += (valid.empty() ? "" : ", ") + n;
-          roles.fail_key(role, "no surface role '" + role + "' on " + what + " (roles: " + valid + ")");
+          roles.fail_key(role,
+                         "no surface role '" + role + "' on " + what + " (roles: " + valid + ")");
         }
         obj.role_material[r] = read_material_ref(roles, role, st, id + "/" + role);
         if (is_dielectric(obj.role_material[r]) && !part.solid)
@@ -106,8 +110,9 @@ void add_generated_geometry(const spec_node& entry, const std::string& id, const
         fail_at(pm, "must be a dielectric: " + what + " is a closed solid filled with it");
       obj.medium = pm.index;
     } else if (is_dielectric(pm.index)) {
-      fail_at(pm, "a dielectric fills a closed solid; " + what + " is a surface (use a mirror, "
-                  "lambertian or absorber)");
+      fail_at(pm, "a dielectric fills a closed solid; " + what +
+                      " is a surface (use a mirror, "
+                      "lambertian or absorber)");
     }
 
     // Geometry checks: solids closed and oriented (core), nothing self-intersecting (CGAL).
@@ -121,7 +126,8 @@ void add_generated_geometry(const spec_node& entry, const std::string& id, const
     if (part.solid) info["volume_mm3"] = std::abs(rep.volume);
     json faces = json::object();
     for (size_t r = 0; r < part.mesh.roles.size(); ++r) faces[part.mesh.roles[r]] = 0;
-    for (uint16_t r : part.mesh.face_role) faces[part.mesh.roles[r]] = faces[part.mesh.roles[r]].get<int>() + 1;
+    for (uint16_t r : part.mesh.face_role)
+      faces[part.mesh.roles[r]] = faces[part.mesh.roles[r]].get<int>() + 1;
     info["faces_per_role"] = faces;
     derived["parts"][obj.id] = info;
 

@@ -98,7 +98,8 @@ end_cap parse_cap(const spec_node& caps, const std::string& key) {
 
 void hollow_tube_settings::check() const {
   if (rectangular ? !(width > 0.0 && height > 0.0) : !(radius > 0.0))
-    throw settings_error(rectangular ? "/width" : "/radius", "the section must have a positive size");
+    throw settings_error(rectangular ? "/width" : "/radius",
+                         "the section must have a positive size");
   if (path.empty()) throw settings_error("/path", "must not be empty");
   if (!rectangular && segments < 3) throw settings_error("/segments", "must be at least 3");
   if (!(bend_step_deg > 0.0 && bend_step_deg <= 45.0))
@@ -113,20 +114,24 @@ void hollow_tube_settings::check() const {
       throw settings_error(at + "/bend/angle_deg", "must be in (0, 360)");
     // The inner side of the bend must stay on this side of the centre of curvature.
     const double phi = deg_to_rad(st.bend_direction_deg);
-    const double reach = rectangular ? 0.5 * width * std::abs(std::cos(phi)) +
-                                           0.5 * height * std::abs(std::sin(phi))
-                                     : radius;
+    const double reach =
+        rectangular ? 0.5 * width * std::abs(std::cos(phi)) + 0.5 * height * std::abs(std::sin(phi))
+                    : radius;
     if (!(st.bend_radius > reach))
-      throw settings_error(at + "/bend/radius", "must exceed the section's half-extent towards the bend (" +
-                                                    mm_text(reach) + " mm), got " + mm_text(st.bend_radius));
+      throw settings_error(at + "/bend/radius",
+                           "must exceed the section's half-extent towards the bend (" +
+                               mm_text(reach) + " mm), got " + mm_text(st.bend_radius));
   }
 }
 
-guide_frame tube_exit_frame(const hollow_tube_settings& s) { return stations(s).back(); }
+guide_frame tube_exit_frame(const hollow_tube_settings& s) {
+  return stations(s).back();
+}
 
 double tube_path_length(const hollow_tube_settings& s) {
   double l = 0.0;
-  for (const auto& st : s.path) l += st.straight > 0.0 ? st.straight : st.bend_radius * deg_to_rad(st.bend_angle_deg);
+  for (const auto& st : s.path)
+    l += st.straight > 0.0 ? st.straight : st.bend_radius * deg_to_rad(st.bend_angle_deg);
   return l;
 }
 
@@ -147,7 +152,8 @@ triangle_mesh make_hollow_tube(const hollow_tube_settings& s) {
       mesh.add_triangle(a0, b1, b0, 0);
     }
   // Caps: fans around the end centres, normals pointing away from the tube.
-  const auto cap = [&](end_cap c, const guide_frame& f, size_t first, const char* role, bool outward_is_z) {
+  const auto cap = [&](end_cap c, const guide_frame& f, size_t first, const char* role,
+                       bool outward_is_z) {
     if (c == end_cap::open) return;
     const uint16_t r = mesh.role_index(role);
     const size_t centre = mesh.add_vertex(f.origin);
@@ -167,7 +173,8 @@ triangle_mesh make_hollow_tube(const hollow_tube_settings& s) {
 hollow_tube_settings read_hollow_tube_settings(const spec_node& n) {
   hollow_tube_settings s;
   const bool circle = n.has("radius"), rect = n.has("width") || n.has("height");
-  if (circle == rect) n.fail("give either radius (circular section) or width and height (rectangular)");
+  if (circle == rect)
+    n.fail("give either radius (circular section) or width and height (rectangular)");
   if (circle) {
     s.radius = n.number_in("radius", std::nullopt, 0.0, HUGE_VAL, true);
     s.segments = int(n.integer_in("segments", s.segments, 3, 100000));
@@ -186,7 +193,8 @@ hollow_tube_settings read_hollow_tube_settings(const spec_node& n) {
       const spec_node e = path.element(i);
       e.require_object();
       if (e.has("straight") == e.has("bend"))
-        e.fail(R"(a step is either {"straight": mm} or {"bend": {"radius": mm, "angle_deg": deg}})");
+        e.fail(
+            R"(a step is either {"straight": mm} or {"bend": {"radius": mm, "angle_deg": deg}})");
       tube_path_step st;
       if (e.has("straight")) {
         st.straight = e.number_in("straight", std::nullopt, 0.0, HUGE_VAL, true);
@@ -225,9 +233,12 @@ generated_geometry create_hollow_mirror_tube(const spec_node& n) {
   wall.role_defaults = {{"entrance_cap", source(s.entrance_cap)}, {"exit_cap", source(s.exit_cap)}};
   g.parts.push_back(std::move(wall));
   const guide_frame in = guide_frame::from(s.origin, s.axis, s.up), out = tube_exit_frame(s);
-  g.derived = {{"entrance_center", json_vec3(in.origin)}, {"entrance_axis", json_vec3(in.z)},
-               {"exit_center", json_vec3(out.origin)},   {"exit_axis", json_vec3(out.z)},
-               {"exit_up", json_vec3(out.y)},            {"path_length_mm", tube_path_length(s)}};
+  g.derived = {{"entrance_center", json_vec3(in.origin)},
+               {"entrance_axis", json_vec3(in.z)},
+               {"exit_center", json_vec3(out.origin)},
+               {"exit_axis", json_vec3(out.z)},
+               {"exit_up", json_vec3(out.y)},
+               {"path_length_mm", tube_path_length(s)}};
   return g;
 }
 

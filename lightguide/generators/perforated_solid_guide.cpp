@@ -16,19 +16,24 @@
 //     face          string   "back"   bar: back (-y) | front (+y) | left (-x) | right (+x)
 //     azimuth_deg   number   270      rod: drilled side, from local x towards y (270: -y)
 //     offset        number   0        mm              hole axes' offset across the face from its
-//                                                     centre line (bar: along x or y; rod: tangential)
+//                                                     centre line (bar: along x or y; rod:
+//                                                     tangential)
 //     diameter      number   -        mm, > 0         (default for the positions list)
-//     depth         number   -        mm, > 0         blind holes: from the face (rod: from the flat
-//                                                     facet the hole is centred on); not with through
+//     depth         number   -        mm, > 0         blind holes: from the face (rod: from the
+//     flat
+//                                                     facet the hole is centred on); not with
+//                                                     through
 //     through       boolean  false                    holes through the whole guide
 //     segments      integer  32       [6, 1024]       sides of each hole
 //     distribution  string   uniform  uniform | linear | exponential | list
 //     count         integer  -        [1, 100000]     uniform (or pitch), linear, exponential
-//     pitch         number   -        mm, > 0         uniform: spacing instead of count, pattern centred
-//     start, end    number   0, length mm             the zone along the guide that holds the holes
-//     density_ratio number   4        > 0             linear/exponential: holes per mm at end over at
+//     pitch         number   -        mm, > 0         uniform: spacing instead of count, pattern
+//     centred start, end    number   0, length mm             the zone along the guide that holds
+//     the holes density_ratio number   4        > 0             linear/exponential: holes per mm at
+//     end over at
 //                                                     start (a gradient that evens out the output)
-//     positions     array    -                        list: [{"z": mm, "diameter": mm, "depth": mm}]
+//     positions     array    -                        list: [{"z": mm, "diameter": mm, "depth":
+//     mm}]
 //   back_reflector  object   absent   {"material": M, "gap": 0.5 mm}: a rectangle parallel to the
 //                                     drilled face (rod: a 2 r wide plane), gap outside it
 //   end_mirror      object   absent   {"material": M, "gap": 0.1 mm}: a rectangle (rod: disc) over
@@ -95,9 +100,12 @@ drill_face face_of(const perforated_guide_settings& s) {
     return {-radial, vec3(-std::sin(a), std::cos(a), 0.0), s.radius * std::cos(pi / s.segments),
             2.0 * s.radius * std::cos(pi / s.segments), s.radius * std::cos(pi / s.segments)};
   }
-  if (s.face == "back") return {vec3::UnitY(), vec3::UnitX(), 0.5 * s.thickness, s.thickness, 0.5 * s.width};
-  if (s.face == "front") return {-vec3::UnitY(), vec3::UnitX(), 0.5 * s.thickness, s.thickness, 0.5 * s.width};
-  if (s.face == "left") return {vec3::UnitX(), vec3::UnitY(), 0.5 * s.width, s.width, 0.5 * s.thickness};
+  if (s.face == "back")
+    return {vec3::UnitY(), vec3::UnitX(), 0.5 * s.thickness, s.thickness, 0.5 * s.width};
+  if (s.face == "front")
+    return {-vec3::UnitY(), vec3::UnitX(), 0.5 * s.thickness, s.thickness, 0.5 * s.width};
+  if (s.face == "left")
+    return {vec3::UnitX(), vec3::UnitY(), 0.5 * s.width, s.width, 0.5 * s.thickness};
   return {-vec3::UnitX(), vec3::UnitY(), 0.5 * s.width, s.width, 0.5 * s.thickness};
 }
 
@@ -184,16 +192,21 @@ void perforated_guide_settings::check() const {
     throw settings_error("/holes/face", "must be back, front, left or right, got '" + face + "'");
   if (hole_segments < 6) throw settings_error("/holes/segments", "must be at least 6");
   if (holes.empty()) throw settings_error("/holes", "the pattern has no holes");
-  if (back_reflector && !(back_reflector->gap > 0.0)) throw settings_error("/back_reflector/gap", "must be > 0");
-  if (end_mirror && !(end_mirror->gap > 0.0)) throw settings_error("/end_mirror/gap", "must be > 0");
+  if (back_reflector && !(back_reflector->gap > 0.0))
+    throw settings_error("/back_reflector/gap", "must be > 0");
+  if (end_mirror && !(end_mirror->gap > 0.0))
+    throw settings_error("/end_mirror/gap", "must be > 0");
   const drill_face df = face_of(*this);
   for (size_t k = 0; k < holes.size(); ++k) {
     const hole_spec& h = holes[k];
     char where[96];
-    std::snprintf(where, sizeof where, "hole %zu (z = %.6g mm, diameter %.6g mm)", k, h.z, h.diameter);
-    if (!(h.diameter > 0.0)) throw settings_error("/holes", std::string(where) + ": diameter must be > 0");
+    std::snprintf(where, sizeof where, "hole %zu (z = %.6g mm, diameter %.6g mm)", k, h.z,
+                  h.diameter);
+    if (!(h.diameter > 0.0))
+      throw settings_error("/holes", std::string(where) + ": diameter must be > 0");
     if (std::abs(offset) + 0.5 * h.diameter > df.half_across - min_wall)
-      throw settings_error("/holes", std::string(where) + " does not fit across the face (half-width " +
+      throw settings_error("/holes", std::string(where) +
+                                         " does not fit across the face (half-width " +
                                          mm(df.half_across) + " mm, offset " + mm(offset) + " mm)");
     if (!through && !(h.depth > 0.0 && h.depth < df.extent - min_wall))
       throw settings_error("/holes", std::string(where) + ": depth must be in (0, " +
@@ -213,7 +226,8 @@ std::vector<generated_part> make_perforated_guide(const perforated_guide_setting
   const drill_face df = face_of(s);
   triangle_mesh solid = mesh_difference(s.rod ? make_rod(s) : make_bar(s), make_tool(s, df));
   for (uint16_t r : solid.face_role)
-    if (solid.roles[r] == "hole_entry") throw mesh_boolean_error("boolean: a hole's outer cap survived");
+    if (solid.roles[r] == "hole_entry")
+      throw mesh_boolean_error("boolean: a hole's outer cap survived");
   drop_empty_roles(solid);
   transform(solid, f);
   std::vector<generated_part> parts;
@@ -225,14 +239,20 @@ std::vector<generated_part> make_perforated_guide(const perforated_guide_setting
     triangle_mesh r = make_rectangle(-df.inward * d + vec3(0, 0, 0.5 * s.length), df.inward,
                                      vec3::UnitZ(), w, s.length);
     transform(r, f);
-    parts.push_back({"back_reflector", std::move(r), false, material_source::at({"back_reflector"}, "material"), {}});
+    parts.push_back({"back_reflector",
+                     std::move(r),
+                     false,
+                     material_source::at({"back_reflector"}, "material"),
+                     {}});
   }
   if (s.end_mirror) {
     const vec3 c(0, 0, s.length + s.end_mirror->gap);
-    triangle_mesh m = s.rod ? make_disc(c, -vec3::UnitZ(), s.radius, s.segments)
-                            : make_rectangle(c, -vec3::UnitZ(), vec3::UnitY(), s.width, s.thickness);
+    triangle_mesh m = s.rod
+                          ? make_disc(c, -vec3::UnitZ(), s.radius, s.segments)
+                          : make_rectangle(c, -vec3::UnitZ(), vec3::UnitY(), s.width, s.thickness);
     transform(m, f);
-    parts.push_back({"end_mirror", std::move(m), false, material_source::at({"end_mirror"}, "material"), {}});
+    parts.push_back(
+        {"end_mirror", std::move(m), false, material_source::at({"end_mirror"}, "material"), {}});
   }
   return parts;
 }
@@ -240,7 +260,8 @@ std::vector<generated_part> make_perforated_guide(const perforated_guide_setting
 perforated_guide_settings read_perforated_guide_settings(const spec_node& n) {
   perforated_guide_settings s;
   const std::string shape = n.string("shape", "bar");
-  if (shape != "bar" && shape != "rod") n.fail_key("shape", "must be bar or rod, got '" + shape + "'");
+  if (shape != "bar" && shape != "rod")
+    n.fail_key("shape", "must be bar or rod, got '" + shape + "'");
   s.rod = shape == "rod";
   if (s.rod) {
     s.radius = n.number_in("radius", s.radius, 0.0, HUGE_VAL, true);
@@ -280,7 +301,8 @@ perforated_guide_settings read_perforated_guide_settings(const spec_node& n) {
       hs.depth = s.through ? 0.0 : e.number_in("depth", depth, 0.0, HUGE_VAL, true);
       s.holes.push_back(hs);
     }
-    std::stable_sort(s.holes.begin(), s.holes.end(), [](const auto& a, const auto& b) { return a.z < b.z; });
+    std::stable_sort(s.holes.begin(), s.holes.end(),
+                     [](const auto& a, const auto& b) { return a.z < b.z; });
   } else if (dist == "uniform" || dist == "linear" || dist == "exponential") {
     if (!diameter) h.fail_key("diameter", "is required");
     if (!s.through && !depth) h.fail_key("depth", "is required for blind holes (or set through)");

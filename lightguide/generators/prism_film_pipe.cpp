@@ -10,11 +10,12 @@
 //   length           number   -        mm, > 0
 //   film_thickness   number   0.3      mm, > 0       inner face to the prism valleys
 //   prisms           integer  -        [8, 100000]   prisms around (or pitch)
-//   pitch            number   0.36     mm, > 0       valley spacing: prisms = round(2 pi r_v / pitch),
+//   pitch            number   0.36     mm, > 0       valley spacing: prisms = round(2 pi r_v /
+//   pitch),
 //                                                    r_v = radius + film_thickness
 //   apex_deg         number   90       (0, 180)      prism apex angle in the cross-section
-//   length_segments  integer  1        [1, 10000]    rings along the length (facets are flat anyway)
-//   origin, axis, up vec3     [0,0,0], [0,0,1], [0,1,0]  entrance centre, axis, local y
+//   length_segments  integer  1        [1, 10000]    rings along the length (facets are flat
+//   anyway) origin, axis, up vec3     [0,0,0], [0,0,1], [0,1,0]  entrance centre, axis, local y
 //   end_mirror       object   absent   {"material": M, "gap": 0.5 mm}: a disc of the prism apex
 //                                      radius, gap beyond the far end (a second pass for the light)
 //   extractor        object   absent   {"material": M, "azimuth_deg": 270, "width_deg": 20,
@@ -76,7 +77,8 @@ double prism_pipe_section_area(const prism_pipe_settings& s) {
   const int p = s.prism_count();
   const double d = 2.0 * pi / p, rv = s.valley_radius();
   const double ring = 0.5 * (rv * rv - s.radius * s.radius) * std::sin(d);
-  const double tooth = 0.5 * (2.0 * rv * std::sin(0.5 * d)) * (s.apex_radius() - rv * std::cos(0.5 * d));
+  const double tooth =
+      0.5 * (2.0 * rv * std::sin(0.5 * d)) * (s.apex_radius() - rv * std::cos(0.5 * d));
   return p * (ring + tooth);
 }
 
@@ -84,18 +86,24 @@ void prism_pipe_settings::check() const {
   if (!(radius > 0.0)) throw settings_error("/radius", "must be > 0");
   if (!(length > 0.0)) throw settings_error("/length", "must be > 0");
   if (!(film_thickness > 0.0)) throw settings_error("/film_thickness", "must be > 0");
-  if (!(apex_deg > 0.0 && apex_deg < 180.0)) throw settings_error("/apex_deg", "must be in (0, 180)");
-  if (prism_count() < 8) throw settings_error(prisms > 0 ? "/prisms" : "/pitch", "fewer than 8 prisms");
+  if (!(apex_deg > 0.0 && apex_deg < 180.0))
+    throw settings_error("/apex_deg", "must be in (0, 180)");
+  if (prism_count() < 8)
+    throw settings_error(prisms > 0 ? "/prisms" : "/pitch", "fewer than 8 prisms");
   if (length_segments < 1) throw settings_error("/length_segments", "must be at least 1");
-  if (end_mirror && !(end_mirror->gap > 0.0)) throw settings_error("/end_mirror/gap", "must be > 0");
+  if (end_mirror && !(end_mirror->gap > 0.0))
+    throw settings_error("/end_mirror/gap", "must be > 0");
   if (extractor) {
     const extractor_t& e = *extractor;
-    if (!(e.gap > 0.0 && e.gap < radius)) throw settings_error("/extractor/gap", "must be in (0, radius)");
+    if (!(e.gap > 0.0 && e.gap < radius))
+      throw settings_error("/extractor/gap", "must be in (0, radius)");
     if (!(e.width_deg > 0.0 && e.width_deg <= 360.0))
       throw settings_error("/extractor/width_deg", "must be in (0, 360]");
-    if (!(e.start >= 0.0 && e.start < length)) throw settings_error("/extractor/start", "must be in [0, length)");
+    if (!(e.start >= 0.0 && e.start < length))
+      throw settings_error("/extractor/start", "must be in [0, length)");
     const double end = e.end < 0.0 ? length : e.end;
-    if (!(end > e.start && end <= length)) throw settings_error("/extractor/end", "must be in (start, length]");
+    if (!(end > e.start && end <= length))
+      throw settings_error("/extractor/end", "must be in (start, length]");
     if (e.segments < 1) throw settings_error("/extractor/segments", "must be at least 1");
   }
   if (jacket) {
@@ -117,10 +125,13 @@ std::vector<generated_part> make_prism_pipe(const prism_pipe_settings& s) {
   film.roles = {"inner_face", "prism_facets", "entrance_face", "exit_face"};
   for (int j = 0; j < rings; ++j) {
     const double z = s.length * j / s.length_segments;
-    for (int i = 0; i < p; ++i) film.add_vertex(f.to_world(vec3(s.radius * std::cos(i * d), s.radius * std::sin(i * d), z)));
-    for (int i = 0; i < p; ++i) film.add_vertex(f.to_world(vec3(rv * std::cos(i * d), rv * std::sin(i * d), z)));
     for (int i = 0; i < p; ++i)
-      film.add_vertex(f.to_world(vec3(ra * std::cos((i + 0.5) * d), ra * std::sin((i + 0.5) * d), z)));
+      film.add_vertex(f.to_world(vec3(s.radius * std::cos(i * d), s.radius * std::sin(i * d), z)));
+    for (int i = 0; i < p; ++i)
+      film.add_vertex(f.to_world(vec3(rv * std::cos(i * d), rv * std::sin(i * d), z)));
+    for (int i = 0; i < p; ++i)
+      film.add_vertex(
+          f.to_world(vec3(ra * std::cos((i + 0.5) * d), ra * std::sin((i + 0.5) * d), z)));
   }
   const auto I = [&](int j, int i) { return size_t(j) * 3 * p + (i % p); };
   const auto V = [&](int j, int i) { return size_t(j) * 3 * p + p + (i % p); };
@@ -147,8 +158,10 @@ std::vector<generated_part> make_prism_pipe(const prism_pipe_settings& s) {
     const int j = e ? rings - 1 : 0;
     const uint16_t role = e ? 3 : 2;
     const auto tri = [&](size_t a, size_t b, size_t c) {
-      if (e) film.add_triangle(a, b, c, role);  // exit: normal +z
-      else film.add_triangle(a, c, b, role);    // entrance: normal -z
+      if (e)
+        film.add_triangle(a, b, c, role);  // exit: normal +z
+      else
+        film.add_triangle(a, c, b, role);  // entrance: normal -z
     };
     for (int i = 0; i < p; ++i) {
       tri(I(j, i), V(j, i), V(j, i + 1));
@@ -163,14 +176,19 @@ std::vector<generated_part> make_prism_pipe(const prism_pipe_settings& s) {
   if (s.end_mirror) {
     triangle_mesh disc = make_disc(f.to_world(vec3(0, 0, s.length + s.end_mirror->gap)), -f.z, ra,
                                    std::min(p, 1024));
-    parts.push_back({"end_mirror", std::move(disc), false, material_source::at({"end_mirror"}, "material"), {}});
+    parts.push_back({"end_mirror",
+                     std::move(disc),
+                     false,
+                     material_source::at({"end_mirror"}, "material"),
+                     {}});
   }
   if (s.extractor) {
     const auto& e = *s.extractor;
     const double span = deg_to_rad(e.width_deg);
-    triangle_mesh strip = make_strip(f, s.radius - e.gap, deg_to_rad(e.azimuth_deg) - 0.5 * span, span,
-                                     e.start, e.end < 0.0 ? s.length : e.end, e.segments);
-    parts.push_back({"extractor", std::move(strip), false, material_source::at({"extractor"}, "material"), {}});
+    triangle_mesh strip = make_strip(f, s.radius - e.gap, deg_to_rad(e.azimuth_deg) - 0.5 * span,
+                                     span, e.start, e.end < 0.0 ? s.length : e.end, e.segments);
+    parts.push_back(
+        {"extractor", std::move(strip), false, material_source::at({"extractor"}, "material"), {}});
   }
   if (s.jacket) {
     const auto& jk = *s.jacket;
@@ -178,7 +196,8 @@ std::vector<generated_part> make_prism_pipe(const prism_pipe_settings& s) {
     const int segments = std::max(1, int(std::ceil(jk.segments * jk.coverage_deg / 360.0 - 1e-9)));
     triangle_mesh strip = make_strip(f, ra + jk.gap, deg_to_rad(jk.azimuth_deg) - 0.5 * span, span,
                                      0.0, s.length, segments);
-    parts.push_back({"jacket", std::move(strip), false, material_source::at({"jacket"}, "material"), {}});
+    parts.push_back(
+        {"jacket", std::move(strip), false, material_source::at({"jacket"}, "material"), {}});
   }
   return parts;
 }

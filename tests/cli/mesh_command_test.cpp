@@ -36,7 +36,8 @@ fs::path fresh_dir(const std::string& name) {
 TEST(mesh_command, writes_obj_groups_per_id_and_role) {
   const fs::path dir = fresh_dir("obj");
   const fs::path spec = fs::path(LIGHTGUIDE_EXAMPLES) / "prism_light_pipe_led.json";
-  const auto r = run("mesh " + spec.string() + " -o " + (dir / "scene.obj").string() + " --detectors");
+  const auto r =
+      run("mesh " + spec.string() + " -o " + (dir / "scene.obj").string() + " --detectors");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("878 prisms"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("exit plane at (0, 0, 2000)"), std::string::npos) << r.out;
@@ -44,8 +45,9 @@ TEST(mesh_command, writes_obj_groups_per_id_and_role) {
   std::set<std::string> groups;
   for (std::string line; std::getline(in, line);)
     if (line.rfind("g ", 0) == 0) groups.insert(line.substr(2));
-  const std::set<std::string> expected = {"reflector/reflector", "pipe/inner_face",    "pipe/prism_facets",
-                                          "pipe/entrance_face",  "pipe/exit_face",     "far_end/detector"};
+  const std::set<std::string> expected = {"reflector/reflector", "pipe/inner_face",
+                                          "pipe/prism_facets",   "pipe/entrance_face",
+                                          "pipe/exit_face",      "far_end/detector"};
   EXPECT_EQ(groups, expected);
   for (const auto& e : fs::directory_iterator(dir))  // no temporary left behind
     EXPECT_EQ(e.path().filename(), "scene.obj");
@@ -62,7 +64,8 @@ TEST(mesh_command, ply_stl_and_errors) {
   const auto bad_ext = run("mesh " + spec.string() + " -o " + (dir / "pipe.txt").string());
   EXPECT_EQ(bad_ext.code, 2);
   EXPECT_NE(bad_ext.out.find("must end in .obj, .ply or .stl"), std::string::npos) << bad_ext.out;
-  std::ofstream(dir / "bad.json") << R"({"name": "x", "geometry": [{"id": "t", "type": "hollow_mirror_tube",
+  std::ofstream(dir / "bad.json")
+      << R"({"name": "x", "geometry": [{"id": "t", "type": "hollow_mirror_tube",
     "material": {"type": "mirror", "reflectance": 0.9}, "radius": 10, "length": 100, "segmnts": 8}],
     "sources": [{"type": "point", "flux_lm": 1, "position": [0, 0, 1]}]})";
   const auto bad = run("mesh " + (dir / "bad.json").string() + " -o " + (dir / "bad.obj").string());

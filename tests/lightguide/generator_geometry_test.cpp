@@ -20,8 +20,12 @@ std::map<std::string, size_t> faces_per_role(const triangle_mesh& m) {
   return n;
 }
 
-double polygon_area(int n, double r) { return 0.5 * n * r * r * std::sin(2.0 * pi / n); }
-double polygon_perimeter(int n, double r) { return 2.0 * n * r * std::sin(pi / n); }
+double polygon_area(int n, double r) {
+  return 0.5 * n * r * r * std::sin(2.0 * pi / n);
+}
+double polygon_perimeter(int n, double r) {
+  return 2.0 * n * r * std::sin(pi / n);
+}
 
 void expect_valid_solid(const triangle_mesh& m, const char* what) {
   const auto closed = check_closed(m);
@@ -31,7 +35,8 @@ void expect_valid_solid(const triangle_mesh& m, const char* what) {
   EXPECT_TRUE(rep.closed) << what;
   EXPECT_FALSE(rep.self_intersects) << what;
   // CGAL and the core agree on volume and area.
-  EXPECT_NEAR(std::abs(rep.volume), std::abs(signed_volume(m)), 1e-9 * std::abs(rep.volume)) << what;
+  EXPECT_NEAR(std::abs(rep.volume), std::abs(signed_volume(m)), 1e-9 * std::abs(rep.volume))
+      << what;
   EXPECT_NEAR(rep.area, surface_area(m), 1e-9 * rep.area) << what;
 }
 
@@ -147,14 +152,16 @@ TEST(prism_pipe_geometry, film_is_a_closed_solid_with_true_prisms) {
   EXPECT_EQ(roles.at("exit_face"), size_t(3 * p));
   // Volume: exactly the polygon section times the length; against the smooth film (annulus plus
   // triangular teeth on the arc pitch) within the polygon's O(d^2) error, d = 2 pi / p.
-  EXPECT_NEAR(std::abs(signed_volume(m)), prism_pipe_section_area(s) * 500, 1e-9 * signed_volume(m));
+  EXPECT_NEAR(std::abs(signed_volume(m)), prism_pipe_section_area(s) * 500,
+              1e-9 * signed_volume(m));
   const double w = 2 * pi * s.valley_radius() / p;
   const double smooth = pi * (std::pow(s.valley_radius(), 2) - 400) + p * 0.5 * w * (0.5 * w);
   const double d = 2 * pi / p;
   EXPECT_NEAR(prism_pipe_section_area(s) / smooth, 1.0, d * d);
   // Every prism has its apex angle (90 degrees) between the facets in the section.
   for (int i = 0; i < p; ++i) {
-    const vec3 v0 = m.positions[p + i], a = m.positions[2 * p + i], v1 = m.positions[p + (i + 1) % p];
+    const vec3 v0 = m.positions[p + i], a = m.positions[2 * p + i],
+               v1 = m.positions[p + (i + 1) % p];
     const double angle = std::acos((v0 - a).normalized().dot((v1 - a).normalized()));
     ASSERT_NEAR(rad_to_deg(angle), 90.0, 1e-9) << "prism " << i;
   }
@@ -180,9 +187,11 @@ TEST(prism_pipe_geometry, optional_parts_sit_where_specified) {
     EXPECT_NEAR(std::hypot(q.x(), q.y()), 24.9, 1e-9);
     EXPECT_LT(std::abs(rad_to_deg(std::atan2(q.y(), q.x())) + 90.0), 10.0 + 1e-9);
   }
-  EXPECT_NEAR(surface_area(parts[2].mesh), 2 * 24.9 * std::sin(deg_to_rad(20) / 16) * 8 * 300, 1e-6);
+  EXPECT_NEAR(surface_area(parts[2].mesh), 2 * 24.9 * std::sin(deg_to_rad(20) / 16) * 8 * 300,
+              1e-6);
   // A full jacket closes on itself: every edge is shared, no seam.
-  for (const vec3& q : parts[3].mesh.positions) EXPECT_NEAR(std::hypot(q.x(), q.y()), s.apex_radius() + 1.0, 1e-9);
+  for (const vec3& q : parts[3].mesh.positions)
+    EXPECT_NEAR(std::hypot(q.x(), q.y()), s.apex_radius() + 1.0, 1e-9);
   EXPECT_EQ(parts[3].mesh.positions.size(), 2u * 180);
   for (const auto& part : parts) EXPECT_FALSE(cgal_inspect(part.mesh).self_intersects) << part.name;
 }
@@ -217,7 +226,8 @@ std::vector<vec3> role_patches(const triangle_mesh& m, const std::string& role) 
   }
   std::vector<vec3> centroids;
   for (const auto& [root, sw] : acc) centroids.push_back(sw.first / sw.second);
-  std::sort(centroids.begin(), centroids.end(), [](const vec3& a, const vec3& b) { return a.z() < b.z(); });
+  std::sort(centroids.begin(), centroids.end(),
+            [](const vec3& a, const vec3& b) { return a.z() < b.z(); });
   return centroids;
 }
 
@@ -236,7 +246,8 @@ TEST(perforated_guide_geometry, blind_holes_in_a_bar_have_exact_volume_area_and_
   EXPECT_NEAR(std::abs(signed_volume(m)), 12 * 6 * 200 - 12 * hole * 2.0, 1e-7);
   EXPECT_NEAR(surface_area(m), 2 * (12 * 6 + 12 * 200 + 6 * 200) + 12 * perim * 2.0, 1e-7);
   const auto roles = faces_per_role(m);
-  for (const char* r : {"entrance_face", "end_face", "front_face", "back_face", "side_faces", "hole_walls", "hole_bottoms"})
+  for (const char* r : {"entrance_face", "end_face", "front_face", "back_face", "side_faces",
+                        "hole_walls", "hole_bottoms"})
     EXPECT_GT(roles.count(r) ? roles.at(r) : 0, 0u) << r;
   EXPECT_EQ(roles.count("hole_entry"), 0u);
   // One bottom per hole, centred on the hole axis at the depth asked for.
@@ -263,7 +274,8 @@ TEST(perforated_guide_geometry, through_holes_and_a_side_face) {
   expect_valid_solid(m, "bar with through holes");
   const double hole = polygon_area(32, 1.0), perim = polygon_perimeter(32, 1.0);
   EXPECT_NEAR(std::abs(signed_volume(m)), 10 * 4 * 100 - 11 * hole * 10, 1e-7);
-  EXPECT_NEAR(surface_area(m), 2 * (10 * 4 + 10 * 100 + 4 * 100) - 22 * hole + 11 * perim * 10, 1e-7);
+  EXPECT_NEAR(surface_area(m), 2 * (10 * 4 + 10 * 100 + 4 * 100) - 22 * hole + 11 * perim * 10,
+              1e-7);
   EXPECT_EQ(faces_per_role(m).count("hole_bottoms"), 0u);
   // Walls: one tube of faces per hole, centred at its z and offset across the face (along y).
   const std::vector<vec3> walls = role_patches(m, "hole_walls");
@@ -284,7 +296,8 @@ TEST(perforated_guide_geometry, rod_with_radial_blind_holes_and_placement) {
   s.origin = vec3(10, 0, 0);
   s.axis = vec3(0, 1, 0);
   s.up = vec3(0, 0, 1);
-  for (double zk : hole_positions("exponential", 8, 0, 20, 140, 4.0)) s.holes.push_back({zk, 2.0, 1.5});
+  for (double zk : hole_positions("exponential", 8, 0, 20, 140, 4.0))
+    s.holes.push_back({zk, 2.0, 1.5});
   s.back_reflector = perforated_guide_settings::back_reflector_t{};
   s.end_mirror = perforated_guide_settings::end_mirror_t{};
   const auto parts = make_perforated_guide(s);
@@ -336,7 +349,9 @@ TEST(perforated_guide_geometry, check_names_the_bad_hole) {
     FAIL();
   } catch (const settings_error& e) {
     EXPECT_EQ(e.key, "/holes");
-    EXPECT_NE(std::string(e.what()).find("hole 1 (z = 12 mm, diameter 3 mm) overlaps"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("hole 1 (z = 12 mm, diameter 3 mm) overlaps"),
+              std::string::npos)
+        << e.what();
   }
   s.holes = {{10, 3, 6}};  // deeper than the 5 mm bar
   EXPECT_THROW(s.check(), settings_error);
@@ -359,7 +374,9 @@ TEST(parabolic_geometry, vertices_on_the_paraboloid_and_area_vs_analytic) {
     ASSERT_LE(std::sqrt(rho2), 40 + 1e-9);
   }
   // Area of z = rho^2/(4f): (8 pi f^2 / 3) [(1 + (rho/2f)^2)^(3/2)] from rho0 to rho1.
-  const auto F = [&](double rho) { return std::pow(1 + std::pow(rho / (2 * s.focal_length), 2), 1.5); };
+  const auto F = [&](double rho) {
+    return std::pow(1 + std::pow(rho / (2 * s.focal_length), 2), 1.5);
+  };
   const double exact = 8 * pi * s.focal_length * s.focal_length / 3 * (F(40) - F(5));
   EXPECT_NEAR(surface_area(m) / exact, 1.0, 1e-3);
   EXPECT_LT(surface_area(m), exact);  // inscribed facets

@@ -24,22 +24,40 @@ json base_spec(const json& geometry) {
 }
 
 json tube() {
-  return {{"id", "pipe"}, {"type", "hollow_mirror_tube"}, {"material", "silver"}, {"radius", 50},
-          {"path", {{{"straight", 100}}, {{"bend", {{"radius", 200}, {"angle_deg", 90}}}}, {{"straight", 50}}}}};
+  return {{"id", "pipe"},
+          {"type", "hollow_mirror_tube"},
+          {"material", "silver"},
+          {"radius", 50},
+          {"path",
+           {{{"straight", 100}},
+            {{"bend", {{"radius", 200}, {"angle_deg", 90}}}},
+            {{"straight", 50}}}}};
 }
 json prism() {
-  return {{"id", "lp"}, {"type", "prism_film_pipe"}, {"material", "pmma"}, {"radius", 20}, {"length", 300}};
+  return {{"id", "lp"},
+          {"type", "prism_film_pipe"},
+          {"material", "pmma"},
+          {"radius", 20},
+          {"length", 300}};
 }
 json bar() {
-  return {{"id", "bar"}, {"type", "perforated_solid_guide"}, {"material", "pmma"}, {"length", 100},
+  return {{"id", "bar"},
+          {"type", "perforated_solid_guide"},
+          {"material", "pmma"},
+          {"length", 100},
           {"holes", {{"diameter", 2}, {"depth", 1}, {"count", 5}}}};
 }
 json dish() {
-  return {{"id", "dish"}, {"type", "parabolic_reflector"}, {"material", "silver"}, {"focal_length", 5},
+  return {{"id", "dish"},
+          {"type", "parabolic_reflector"},
+          {"material", "silver"},
+          {"focal_length", 5},
           {"aperture_radius", 20}};
 }
 
-design load(const json& spec) { return load_design_from_text(spec.dump(), "spec.json", "."); }
+design load(const json& spec) {
+  return load_design_from_text(spec.dump(), "spec.json", ".");
+}
 
 std::string error_of(const json& spec) {
   try {
@@ -50,10 +68,10 @@ std::string error_of(const json& spec) {
   return "";
 }
 
-#define EXPECT_ERROR(spec, text)                                            \
-  do {                                                                      \
-    const std::string e_ = error_of(spec);                                  \
-    EXPECT_NE(e_.find(text), std::string::npos) << "error was: " << e_;     \
+#define EXPECT_ERROR(spec, text)                                        \
+  do {                                                                  \
+    const std::string e_ = error_of(spec);                              \
+    EXPECT_NE(e_.find(text), std::string::npos) << "error was: " << e_; \
   } while (0)
 
 const scene_object* object(const design& d, const std::string& id) {
@@ -117,17 +135,20 @@ TEST(generator_spec, tube_caps_take_the_wall_an_absorber_or_role_materials) {
   d = load(base_spec(g));
   EXPECT_EQ(d.scn->material_names()[object(d, "pipe")->role_material[2]], "white");
   g.erase("end_caps");
-  EXPECT_ERROR(base_spec(g), "spec.json: /geometry/0/role_materials/exit_cap: no surface role 'exit_cap' on a "
-                             "hollow_mirror_tube (roles: inner_wall)");
+  EXPECT_ERROR(base_spec(g),
+               "spec.json: /geometry/0/role_materials/exit_cap: no surface role 'exit_cap' on a "
+               "hollow_mirror_tube (roles: inner_wall)");
 }
 
 TEST(generator_spec, tube_errors_name_the_pointer) {
   json g = tube();
   g["width"] = 10;
-  EXPECT_ERROR(base_spec(g), "spec.json: /geometry/0: give either radius (circular section) or width and height");
+  EXPECT_ERROR(base_spec(g),
+               "spec.json: /geometry/0: give either radius (circular section) or width and height");
   g = tube();
   g["path"][1]["bend"]["radius"] = 40;
-  EXPECT_ERROR(base_spec(g), "spec.json: /geometry/0/path/1/bend/radius: must exceed the section's half-extent");
+  EXPECT_ERROR(base_spec(g),
+               "spec.json: /geometry/0/path/1/bend/radius: must exceed the section's half-extent");
   g = tube();
   g["path"][1]["bend"]["angel_deg"] = 3;
   EXPECT_ERROR(base_spec(g), "/geometry/0/path/1/bend/angel_deg: unknown key");
@@ -136,16 +157,22 @@ TEST(generator_spec, tube_errors_name_the_pointer) {
   EXPECT_ERROR(base_spec(g), "/geometry/0/path/0: a step is either");
   g = tube();
   g["end_caps"] = {{"exit", "glass"}};
-  EXPECT_ERROR(base_spec(g), "/geometry/0/end_caps/exit: must be open, mirror or absorber, got 'glass'");
+  EXPECT_ERROR(base_spec(g),
+               "/geometry/0/end_caps/exit: must be open, mirror or absorber, got 'glass'");
   g = tube();
   g["material"] = "pmma";
-  EXPECT_ERROR(base_spec(g), "/geometry/0/material: a dielectric fills a closed solid; a hollow_mirror_tube is a surface");
-  g = {{"id", "pipe"}, {"type", "hollow_mirror_tube"}, {"material", "silver"}, {"width", 10},
-       {"height", 10}, {"length", 10}, {"segments", 64}};
+  EXPECT_ERROR(
+      base_spec(g),
+      "/geometry/0/material: a dielectric fills a closed solid; a hollow_mirror_tube is a surface");
+  g = {{"id", "pipe"},         {"type", "hollow_mirror_tube"},
+       {"material", "silver"}, {"width", 10},
+       {"height", 10},         {"length", 10},
+       {"segments", 64}};
   EXPECT_ERROR(base_spec(g), "/geometry/0/segments: unknown key");
   // A bend that runs back into the tube: CGAL finds the self-intersection.
   g = tube();
-  g["path"] = {{{"straight", 300}}, {{"bend", {{"radius", 60}, {"angle_deg", 270}}}}, {{"straight", 300}}};
+  g["path"] = {
+      {{"straight", 300}}, {{"bend", {{"radius", 60}, {"angle_deg", 270}}}}, {{"straight", 300}}};
   EXPECT_ERROR(base_spec(g), "spec.json: /geometry/0: a hollow_mirror_tube intersects itself");
 }
 
@@ -156,19 +183,24 @@ TEST(generator_spec, prism_pipe_parts_and_errors) {
   g["end_mirror"] = {{"material", "silver"}};
   const design d = load(base_spec(g));
   ASSERT_EQ(d.scn->objects().size(), 4u);
-  for (const char* id : {"lp", "lp.jacket", "lp.extractor", "lp.end_mirror"}) EXPECT_TRUE(object(d, id)) << id;
-  EXPECT_EQ(d.scn->material_names()[object(d, "lp.extractor")->role_material[0]], "lp.extractor/material");
+  for (const char* id : {"lp", "lp.jacket", "lp.extractor", "lp.end_mirror"})
+    EXPECT_TRUE(object(d, id)) << id;
+  EXPECT_EQ(d.scn->material_names()[object(d, "lp.extractor")->role_material[0]],
+            "lp.extractor/material");
   EXPECT_EQ(object(d, "lp.jacket")->medium, -1);
   EXPECT_EQ(d.resolved["geometry"][0]["jacket"]["gap"], 1.0);
 
   g = prism();
   g["material"] = "silver";
-  EXPECT_ERROR(base_spec(g), "/geometry/0/material: must be a dielectric: a prism_film_pipe is a closed solid");
+  EXPECT_ERROR(base_spec(g),
+               "/geometry/0/material: must be a dielectric: a prism_film_pipe is a closed solid");
   g = prism();
   g["jacket"] = {{"coverage_deg", 90}};
   EXPECT_ERROR(base_spec(g), "/geometry/0/jacket/material: is required");
   g["jacket"]["material"] = "pmma";
-  EXPECT_ERROR(base_spec(g), "/geometry/0/jacket/material: a dielectric fills a closed solid; the jacket of a prism_film_pipe");
+  EXPECT_ERROR(base_spec(g),
+               "/geometry/0/jacket/material: a dielectric fills a closed solid; the jacket of a "
+               "prism_film_pipe");
   g = prism();
   g["prisms"] = 100;
   g["pitch"] = 0.5;
@@ -183,8 +215,10 @@ TEST(generator_spec, prism_pipe_parts_and_errors) {
 
 TEST(generator_spec, perforated_guide_errors_and_part_ids) {
   json g = bar();
-  g["holes"] = {{"diameter", 2.6}, {"depth", 1}, {"count", 40}, {"start", 5}, {"end", 95}};  // every 2.25 mm
-  EXPECT_ERROR(base_spec(g), "spec.json: /geometry/0/holes: hole 1 (z = 8.375 mm, diameter 2.6 mm) overlaps");
+  g["holes"] = {
+      {"diameter", 2.6}, {"depth", 1}, {"count", 40}, {"start", 5}, {"end", 95}};  // every 2.25 mm
+  EXPECT_ERROR(base_spec(g),
+               "spec.json: /geometry/0/holes: hole 1 (z = 8.375 mm, diameter 2.6 mm) overlaps");
   g = bar();
   g["holes"]["pich"] = 3;
   EXPECT_ERROR(base_spec(g), "/geometry/0/holes/pich: unknown key 'pich'");
@@ -196,10 +230,12 @@ TEST(generator_spec, perforated_guide_errors_and_part_ids) {
   EXPECT_ERROR(base_spec(g), "/geometry/0/holes: hole 0");
   g = bar();
   g["holes"]["distribution"] = "random";
-  EXPECT_ERROR(base_spec(g), "/geometry/0/holes/distribution: must be uniform, linear, exponential or list");
+  EXPECT_ERROR(base_spec(g),
+               "/geometry/0/holes/distribution: must be uniform, linear, exponential or list");
   g = bar();
   g["holes"]["face"] = "top";
-  EXPECT_ERROR(base_spec(g), "/geometry/0/holes/face: must be back, front, left or right, got 'top'");
+  EXPECT_ERROR(base_spec(g),
+               "/geometry/0/holes/face: must be back, front, left or right, got 'top'");
   g = bar();
   g["shape"] = "rod";
   g["width"] = 10;
@@ -208,8 +244,12 @@ TEST(generator_spec, perforated_guide_errors_and_part_ids) {
   g = bar();
   g["back_reflector"] = {{"material", "white"}};
   json spec = base_spec(g);
-  spec["detectors"] = {{{"id", "bar.back_reflector"}, {"type", "irradiance_plane"}, {"center", {0, 0, 200}},
-                        {"normal", {0, 0, -1}}, {"size", {10, 10}}, {"cells", {1, 1}}}};
+  spec["detectors"] = {{{"id", "bar.back_reflector"},
+                        {"type", "irradiance_plane"},
+                        {"center", {0, 0, 200}},
+                        {"normal", {0, 0, -1}},
+                        {"size", {10, 10}},
+                        {"cells", {1, 1}}}};
   EXPECT_ERROR(spec, "/detectors/0/id: duplicate id 'bar.back_reflector'");
 }
 
@@ -222,7 +262,9 @@ TEST(generator_spec, parabolic_errors) {
   EXPECT_ERROR(base_spec(g), "/geometry/0/up: must not be parallel to axis");
   g = dish();
   g["material"] = "pmma";
-  EXPECT_ERROR(base_spec(g), "/geometry/0/material: a dielectric fills a closed solid; a parabolic_reflector is a surface");
+  EXPECT_ERROR(base_spec(g),
+               "/geometry/0/material: a dielectric fills a closed solid; a parabolic_reflector is "
+               "a surface");
 }
 
 TEST(generator_spec, mesh_files_carry_one_group_per_id_and_role) {

@@ -41,7 +41,8 @@ double simpson(const std::function<double(double)>& f, double a, double b, doubl
                double fb, double whole, double eps, int depth) {
   const double m = 0.5 * (a + b), lm = 0.5 * (a + m), rm = 0.5 * (m + b);
   const double flm = f(lm), frm = f(rm);
-  const double left = (m - a) / 6.0 * (fa + 4.0 * flm + fm), right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
+  const double left = (m - a) / 6.0 * (fa + 4.0 * flm + fm),
+               right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
   if (depth <= 0 || std::abs(left + right - whole) <= 15.0 * eps)
     return left + right + (left + right - whole) / 15.0;
   return simpson(f, a, m, fa, flm, fm, left, 0.5 * eps, depth - 1) +
@@ -84,12 +85,13 @@ double swift_smith_lambertian(double p, double R) {
 
 TEST(swift_smith_reference, limits_are_right) {
   EXPECT_NEAR(swift_smith(10, 0.999999999, 0.7), 1.0, 1e-6);  // ideal mirror
-  EXPECT_NEAR(swift_smith(3, 0.9, 0.0), 1.0, 1e-12);  // along the axis
+  EXPECT_NEAR(swift_smith(3, 0.9, 0.0), 1.0, 1e-12);          // along the axis
   EXPECT_NEAR(swift_smith_lambertian(5, 1.0), 1.0, 1e-7);
   // R = 0: only rays that cross without a bounce pass (x > c); in closed form
   // T = (2/pi) (acos c - c sqrt(1 - c^2)), c = p tan(theta) < 1.
   for (double c : {0.3, 0.8})
-    EXPECT_NEAR(swift_smith(1.0, 0.0, std::atan(c)), 2.0 / pi * (std::acos(c) - c * std::sqrt(1.0 - c * c)), 1e-9);
+    EXPECT_NEAR(swift_smith(1.0, 0.0, std::atan(c)),
+                2.0 / pi * (std::acos(c) - c * std::sqrt(1.0 - c * c)), 1e-9);
   // R^[q] for q << 1 everywhere but near x = 0: T falls linearly with the bounce rate (4/pi) c.
   EXPECT_NEAR(1.0 - swift_smith(1.0, 0.5, std::atan(1e-4)), 0.5 * 4.0 / pi * 1e-4, 1e-8);
 }
@@ -184,13 +186,16 @@ TEST(hollow_tube_transmission, circular_collimated_matches_swift_and_smith) {
     const auto& c = cases[i];
     const double theta = deg_to_rad(c.theta_deg);
     const double ref = swift_smith(c.p, c.R, theta);
-    const pipe_run run = run_circular(c.p, c.R, theta, photons, hash_combine(test::test_seed(), i), false);
+    const pipe_run run =
+        run_circular(c.p, c.R, theta, photons, hash_combine(test::test_seed(), i), false);
     const double sigma = test::binomial_sigma(ref, double(run.entered));
-    std::printf("  L/D %4.1f  R %.2f  theta %4.1f deg: T = %.5f, Swift & Smith %.5f, diff %+.5f "
-                "(%.1f sigma, %llu entered)\n",
-                c.p, c.R, c.theta_deg, run.T(), ref, run.T() - ref, (run.T() - ref) / sigma,
-                (unsigned long long)run.entered);
-    EXPECT_NEAR(run.T(), ref, z * sigma) << "L/D " << c.p << " R " << c.R << " theta " << c.theta_deg;
+    std::printf(
+        "  L/D %4.1f  R %.2f  theta %4.1f deg: T = %.5f, Swift & Smith %.5f, diff %+.5f "
+        "(%.1f sigma, %llu entered)\n",
+        c.p, c.R, c.theta_deg, run.T(), ref, run.T() - ref, (run.T() - ref) / sigma,
+        (unsigned long long)run.entered);
+    EXPECT_NEAR(run.T(), ref, z * sigma)
+        << "L/D " << c.p << " R " << c.R << " theta " << c.theta_deg;
     EXPECT_TRUE(run.closes);
     EXPECT_EQ(run.escaped, 0u) << "photons leaked out of the pipe";
   }
@@ -227,7 +232,8 @@ struct bias_estimate {
   double mean, stderr_;
 };
 
-bias_estimate tessellation_bias(int segments, double p, double R, double theta, int rays, uint64_t seed) {
+bias_estimate tessellation_bias(int segments, double p, double R, double theta, int rays,
+                                uint64_t seed) {
   const double r = 25.0, L = 2.0 * r * p;
   scene s;
   const int wall = s.add_material("wall", make_mirror(1.0, 0.0));
@@ -244,7 +250,8 @@ bias_estimate tessellation_bias(int segments, double p, double R, double theta, 
   while (n < rays) {
     // Uniform on the disc; points between polygon and circle never enter the polygon pipe,
     // their share (~2e-5 at 256 sides) is part of the measured difference.
-    const double u = std::sqrt(rng.uniform()) * r, a = 2.0 * pi * rng.uniform(), phi = 2.0 * pi * rng.uniform();
+    const double u = std::sqrt(rng.uniform()) * r, a = 2.0 * pi * rng.uniform(),
+                 phi = 2.0 * pi * rng.uniform();
     const Eigen::Vector2d p0(u * std::cos(a), u * std::sin(a)), t(std::cos(phi), std::sin(phi));
     const double circle = std::pow(R, circle_bounces(p0, t, r, L * std::tan(theta)));
     // Inside the polygon? (distance to each side below the apothem)
@@ -252,7 +259,8 @@ bias_estimate tessellation_bias(int segments, double p, double R, double theta, 
     const double rel = std::fmod(a + 2.0 * pi, sector) - 0.5 * sector;
     double polygon = 0.0;
     if (u * std::cos(rel) < apothem) {
-      vec3 o(p0.x(), p0.y(), 0.0), d(std::sin(theta) * t.x(), std::sin(theta) * t.y(), std::cos(theta));
+      vec3 o(p0.x(), p0.y(), 0.0),
+          d(std::sin(theta) * t.x(), std::sin(theta) * t.y(), std::cos(theta));
       int bounces = 0;
       ray_hit h;
       while (s.intersect(o, d, h) && bounces < 100000) {
@@ -277,11 +285,15 @@ TEST(hollow_tube_transmission, tessellation_bias_is_below_the_tolerance) {
   const double ref = swift_smith(p, R, theta);
   const double tolerance = test::z_bound(5) * test::binomial_sigma(ref, 200000 * 0.6);
   const bias_estimate coarse = tessellation_bias(64, p, R, theta, 100000, test::test_seed());
-  const bias_estimate used = tessellation_bias(tube_segments, p, R, theta, 100000, test::test_seed());
-  std::printf("  polygon - circle at p %g, theta 45, R %.2f (MC tolerance %.2e):\n", p, R, tolerance);
+  const bias_estimate used =
+      tessellation_bias(tube_segments, p, R, theta, 100000, test::test_seed());
+  std::printf("  polygon - circle at p %g, theta 45, R %.2f (MC tolerance %.2e):\n", p, R,
+              tolerance);
   for (int n : {64, 128, 256, 512}) {
-    const bias_estimate b = n == 64 ? coarse : n == tube_segments ? used
-                                             : tessellation_bias(n, p, R, theta, 100000, test::test_seed());
+    const bias_estimate b = n == 64 ? coarse
+                            : n == tube_segments
+                                ? used
+                                : tessellation_bias(n, p, R, theta, 100000, test::test_seed());
     std::printf("    %4d sides: %+.2e (stderr %.1e)\n", n, b.mean, b.stderr_);
   }
   // The bias with the tessellation the tests use, at its upper confidence bound, stays below a
@@ -303,36 +315,66 @@ TEST(hollow_tube_transmission, rectangular_collimated_matches_per_axis_formula) 
   const double e = aperture_inset, zb = -aperture_setback;
   json spec = {
       {"name", "rectangular pipe"},
-      {"materials", {{"wall", {{"type", "mirror"}, {"reflectance", R}}}, {"black", {{"type", "absorber"}}}}},
+      {"materials",
+       {{"wall", {{"type", "mirror"}, {"reflectance", R}}}, {"black", {{"type", "absorber"}}}}},
       {"geometry",
-       {{{"id", "pipe"}, {"type", "hollow_mirror_tube"}, {"material", "wall"}, {"width", W},
-         {"height", H}, {"length", L}},
-        {{"id", "left"}, {"type", "rectangle"}, {"material", "black"}, {"center", {-(X + W / 2 - e) / 2, 0, zb}},
-         {"normal", {0, 0, -1}}, {"size", {X - W / 2 + e, 2 * X}}},
-        {{"id", "right"}, {"type", "rectangle"}, {"material", "black"}, {"center", {(X + W / 2 - e) / 2, 0, zb}},
-         {"normal", {0, 0, -1}}, {"size", {X - W / 2 + e, 2 * X}}},
-        {{"id", "bottom"}, {"type", "rectangle"}, {"material", "black"}, {"center", {0, -(X + H / 2 - e) / 2, zb}},
-         {"normal", {0, 0, -1}}, {"size", {W - 2 * e, X - H / 2 + e}}},
-        {{"id", "top"}, {"type", "rectangle"}, {"material", "black"}, {"center", {0, (X + H / 2 - e) / 2, zb}},
-         {"normal", {0, 0, -1}}, {"size", {W - 2 * e, X - H / 2 + e}}}}},
+       {{{"id", "pipe"},
+         {"type", "hollow_mirror_tube"},
+         {"material", "wall"},
+         {"width", W},
+         {"height", H},
+         {"length", L}},
+        {{"id", "left"},
+         {"type", "rectangle"},
+         {"material", "black"},
+         {"center", {-(X + W / 2 - e) / 2, 0, zb}},
+         {"normal", {0, 0, -1}},
+         {"size", {X - W / 2 + e, 2 * X}}},
+        {{"id", "right"},
+         {"type", "rectangle"},
+         {"material", "black"},
+         {"center", {(X + W / 2 - e) / 2, 0, zb}},
+         {"normal", {0, 0, -1}},
+         {"size", {X - W / 2 + e, 2 * X}}},
+        {{"id", "bottom"},
+         {"type", "rectangle"},
+         {"material", "black"},
+         {"center", {0, -(X + H / 2 - e) / 2, zb}},
+         {"normal", {0, 0, -1}},
+         {"size", {W - 2 * e, X - H / 2 + e}}},
+        {{"id", "top"},
+         {"type", "rectangle"},
+         {"material", "black"},
+         {"center", {0, (X + H / 2 - e) / 2, zb}},
+         {"normal", {0, 0, -1}},
+         {"size", {W - 2 * e, X - H / 2 + e}}}}},
       {"sources",
-       {{{"type", "collimated_disc"}, {"flux_lm", 1}, {"center", {-back * k.x(), -back * k.y(), -back * k.z()}},
-         {"direction", {k.x(), k.y(), k.z()}}, {"radius", rs}}}},
+       {{{"type", "collimated_disc"},
+         {"flux_lm", 1},
+         {"center", {-back * k.x(), -back * k.y(), -back * k.z()}},
+         {"direction", {k.x(), k.y(), k.z()}},
+         {"radius", rs}}}},
       {"detectors",
-       {{{"id", "exit"}, {"type", "irradiance_plane"}, {"center", {0, 0, L + 1e-3}},
-         {"normal", {0, 0, -1}}, {"size", {W + 2, H + 2}}, {"cells", {1, 1}}}}},
+       {{{"id", "exit"},
+         {"type", "irradiance_plane"},
+         {"center", {0, 0, L + 1e-3}},
+         {"normal", {0, 0, -1}},
+         {"size", {W + 2, H + 2}},
+         {"cells", {1, 1}}}}},
       {"solver", {{"photons", 300000}, {"seed", test::test_seed() >> 1}}}};
   const design d = load_design_from_text(spec.dump(), "rect.json", ".");
   trace_settings t;
   t.photons = d.solver.photons;
   t.seed = d.solver.seed;
   const trace_result res = trace_photons(*d.scn, t);
-  const uint64_t entered = res.ledger.emitted - res.ledger.absorbed_surface[d.scn->find_material("black")];
+  const uint64_t entered =
+      res.ledger.emitted - res.ledger.absorbed_surface[d.scn->find_material("black")];
   const double T = double(res.detectors[0].total()) / double(entered);
   const double sigma = test::binomial_sigma(ref, double(entered));
-  std::printf("  rectangular %gx%gx%g R %.2f theta 30 phi 30: T = %.5f, f(Nx) f(Ny) = %.5f, diff %+.5f "
-              "(%.1f sigma)\n",
-              W, H, L, R, T, ref, T - ref, (T - ref) / sigma);
+  std::printf(
+      "  rectangular %gx%gx%g R %.2f theta 30 phi 30: T = %.5f, f(Nx) f(Ny) = %.5f, diff %+.5f "
+      "(%.1f sigma)\n",
+      W, H, L, R, T, ref, T - ref, (T - ref) / sigma);
   EXPECT_NEAR(T, ref, test::z_bound() * sigma);
   EXPECT_TRUE(res.ledger.closes());
   EXPECT_EQ(res.ledger.escaped, 0u);
@@ -354,22 +396,25 @@ TEST(hollow_tube_transmission, DISABLED_closed_ideal_mirror_tube_with_bends_deli
   for (const char* section : {R"("radius": 40, "segments": 128)", R"("width": 60, "height": 30)"}) {
     const std::string text = std::string(R"({"name": "closed tube",
       "materials": {"ideal": {"type": "mirror", "reflectance": 1}},
-      "geometry": [{"id": "pipe", "type": "hollow_mirror_tube", "material": "ideal", )") + section + R"(,
+      "geometry": [{"id": "pipe", "type": "hollow_mirror_tube", "material": "ideal", )") +
+                             section + R"(,
         "path": [{"straight": 200}, {"bend": {"radius": 150, "angle_deg": 90, "direction_deg": 30}},
                  {"straight": 100}, {"bend": {"radius": 100, "angle_deg": 120, "direction_deg": 90}},
                  {"straight": 50}],
         "end_caps": {"entrance": "mirror", "exit": "absorber"}}],
       "sources": [{"type": "lambertian_disc", "flux_lm": 1, "center": [0, 0, 1], "normal": [0, 0, 1], "radius": 10}],
-      "solver": {"method": "forward", "photons": 50000, "seed": )" + std::to_string(test::test_seed() >> 1) + "}}";
+      "solver": {"method": "forward", "photons": 50000, "seed": )" +
+                             std::to_string(test::test_seed() >> 1) + "}}";
     const design d = load_design_from_text(text, "closed.json", ".");
     trace_settings t;
     t.photons = d.solver.photons;
     t.seed = d.solver.seed;
     const trace_result r = trace_photons(*d.scn, t);
     const uint64_t at_exit = r.ledger.absorbed_surface[d.scn->find_material("pipe/absorber")];
-    std::printf("  closed bent tube (%s): %llu of %llu at the exit cap, %llu terminated, %llu escaped\n", section,
-                (unsigned long long)at_exit, (unsigned long long)r.ledger.emitted,
-                (unsigned long long)r.ledger.terminated, (unsigned long long)r.ledger.escaped);
+    std::printf(
+        "  closed bent tube (%s): %llu of %llu at the exit cap, %llu terminated, %llu escaped\n",
+        section, (unsigned long long)at_exit, (unsigned long long)r.ledger.emitted,
+        (unsigned long long)r.ledger.terminated, (unsigned long long)r.ledger.escaped);
     EXPECT_EQ(r.ledger.escaped, 0u);
     EXPECT_EQ(at_exit + r.ledger.terminated, r.ledger.emitted);
     EXPECT_TRUE(r.ledger.closes());

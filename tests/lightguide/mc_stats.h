@@ -28,13 +28,17 @@ inline double two_sided_z(double alpha) {
 }
 
 // Two-sided bound for `comparisons` simultaneous z-tests.
-inline double z_bound(int comparisons = 1) { return two_sided_z(family_false_alarm / comparisons); }
+inline double z_bound(int comparisons = 1) {
+  return two_sided_z(family_false_alarm / comparisons);
+}
 // One-sided bound (for inequalities such as "leaks less than x").
 inline double z_bound_one_sided(int comparisons = 1) {
   return two_sided_z(2.0 * family_false_alarm / comparisons);
 }
 
-inline double binomial_sigma(double p, double n) { return std::sqrt(std::max(p * (1.0 - p), 0.0) / n); }
+inline double binomial_sigma(double p, double n) {
+  return std::sqrt(std::max(p * (1.0 - p), 0.0) / n);
+}
 
 // A seed derived from the running test's full name.
 inline uint64_t test_seed() {
@@ -42,7 +46,8 @@ inline uint64_t test_seed() {
   std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "none";
   uint64_t h = 1469598103934665603ull;  // FNV-1a
   for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
-  if (const char* extra = std::getenv("LIGHTGUIDE_TEST_SEED")) h = hash_combine(h, std::strtoull(extra, nullptr, 10));
+  if (const char* extra = std::getenv("LIGHTGUIDE_TEST_SEED"))
+    h = hash_combine(h, std::strtoull(extra, nullptr, 10));
   return h;
 }
 

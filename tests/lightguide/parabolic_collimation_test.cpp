@@ -22,7 +22,9 @@ parabolic_settings reflector() {
   return s;
 }
 
-vec3 true_normal(const vec3& p, double f) { return vec3(-p.x() / (2 * f), -p.y() / (2 * f), 1.0).normalized(); }
+vec3 true_normal(const vec3& p, double f) {
+  return vec3(-p.x() / (2 * f), -p.y() / (2 * f), 1.0).normalized();
+}
 
 TEST(parabolic_collimation, rays_from_the_focus_leave_parallel_to_the_axis) {
   const parabolic_settings s = reflector();
@@ -31,7 +33,8 @@ TEST(parabolic_collimation, rays_from_the_focus_leave_parallel_to_the_axis) {
   double spread = 0.0;
   for (const auto& t : m.triangles)
     for (int a = 0; a < 3; ++a) {
-      const vec3 na = true_normal(m.positions[t[a]], s.focal_length), nb = true_normal(m.positions[t[(a + 1) % 3]], s.focal_length);
+      const vec3 na = true_normal(m.positions[t[a]], s.focal_length),
+                 nb = true_normal(m.positions[t[(a + 1) % 3]], s.focal_length);
       spread = std::max(spread, std::acos(std::min(1.0, na.dot(nb))));
     }
   scene sc;
@@ -43,7 +46,9 @@ TEST(parabolic_collimation, rays_from_the_focus_leave_parallel_to_the_axis) {
   int hits = 0;
   for (int i = 0; i < 20000; ++i) {
     // Directions towards the reflector: psi in [0, psi_rim) from -z, uniform on the sphere.
-    const double cos_psi = 1.0 - rng.uniform() * (1.0 - std::cos(2.0 * std::atan(s.aperture_radius / (2 * s.focal_length))));
+    const double cos_psi =
+        1.0 -
+        rng.uniform() * (1.0 - std::cos(2.0 * std::atan(s.aperture_radius / (2 * s.focal_length))));
     const double phi = 2 * pi * rng.uniform(), sin_psi = std::sqrt(1 - cos_psi * cos_psi);
     const vec3 d(sin_psi * std::cos(phi), sin_psi * std::sin(phi), -cos_psi);
     ray_hit h;
@@ -88,8 +93,8 @@ TEST(parabolic_collimation, flux_into_a_far_detector) {
   const double expected = R * reflected + direct;
   const double measured = double(r.detectors[0].total()) / double(r.ledger.emitted);
   const double sigma = test::binomial_sigma(expected, double(r.ledger.emitted));
-  std::printf("  far detector: %.5f, expected %.5f (reflected %.4f x R, direct %.4f), %.1f sigma\n", measured,
-              expected, reflected, direct, (measured - expected) / sigma);
+  std::printf("  far detector: %.5f, expected %.5f (reflected %.4f x R, direct %.4f), %.1f sigma\n",
+              measured, expected, reflected, direct, (measured - expected) / sigma);
   EXPECT_NEAR(measured, expected, test::z_bound() * sigma);
   EXPECT_TRUE(r.ledger.closes());
 }

@@ -18,24 +18,40 @@ constexpr double length = 200.0;
 constexpr uint64_t photons = 40000;
 
 json bar_spec(const json& holes, uint64_t seed) {
-  return {
-      {"name", "LED bar"},
-      {"materials",
-       {{"pmma", {{"type", "dielectric"}, {"ior", 1.49}, {"absorption_per_mm", 3.5e-5}}},
-        {"white", {{"type", "lambertian"}, {"reflectance", 0.95}}}}},
-      {"geometry",
-       {{{"id", "bar"}, {"type", "perforated_solid_guide"}, {"material", "pmma"}, {"width", 10},
-         {"thickness", 5}, {"length", length}, {"holes", holes},
-         {"back_reflector", {{"material", "white"}, {"gap", 0.5}}}}}},
-      {"sources",
-       {{{"type", "lambertian_disc"}, {"flux_lm", 10}, {"center", {0, 0, -0.2}}, {"normal", {0, 0, 1}},
-         {"radius", 1.5}}}},
-      {"detectors",
-       {{{"id", "front"}, {"type", "irradiance_plane"}, {"center", {0, 3.5, length / 2}}, {"normal", {0, -1, 0}},
-         {"up", {0, 0, 1}}, {"size", {30, length}}, {"cells", {1, 2}}},
-        {{"id", "end"}, {"type", "irradiance_plane"}, {"center", {0, 0, length + 1}}, {"normal", {0, 0, -1}},
-         {"size", {30, 30}}, {"cells", {1, 1}}}}},
-      {"solver", {{"method", "forward"}, {"photons", photons}, {"seed", seed >> 1}}}};
+  return {{"name", "LED bar"},
+          {"materials",
+           {{"pmma", {{"type", "dielectric"}, {"ior", 1.49}, {"absorption_per_mm", 3.5e-5}}},
+            {"white", {{"type", "lambertian"}, {"reflectance", 0.95}}}}},
+          {"geometry",
+           {{{"id", "bar"},
+             {"type", "perforated_solid_guide"},
+             {"material", "pmma"},
+             {"width", 10},
+             {"thickness", 5},
+             {"length", length},
+             {"holes", holes},
+             {"back_reflector", {{"material", "white"}, {"gap", 0.5}}}}}},
+          {"sources",
+           {{{"type", "lambertian_disc"},
+             {"flux_lm", 10},
+             {"center", {0, 0, -0.2}},
+             {"normal", {0, 0, 1}},
+             {"radius", 1.5}}}},
+          {"detectors",
+           {{{"id", "front"},
+             {"type", "irradiance_plane"},
+             {"center", {0, 3.5, length / 2}},
+             {"normal", {0, -1, 0}},
+             {"up", {0, 0, 1}},
+             {"size", {30, length}},
+             {"cells", {1, 2}}},
+            {{"id", "end"},
+             {"type", "irradiance_plane"},
+             {"center", {0, 0, length + 1}},
+             {"normal", {0, 0, -1}},
+             {"size", {30, 30}},
+             {"cells", {1, 1}}}}},
+          {"solver", {{"method", "forward"}, {"photons", photons}, {"seed", seed >> 1}}}};
 }
 
 struct bar_run {
@@ -68,13 +84,17 @@ TEST(perforated_extraction, more_holes_extract_more_light) {
   const bar_run few = run_bar(uniform_holes(8), test::test_seed());
   const bar_run many = run_bar(uniform_holes(32), hash_combine(test::test_seed(), 1));
   const double p1 = few.front / few.n, p2 = many.front / many.n;
-  const double sigma = std::hypot(test::binomial_sigma(p1, few.n), test::binomial_sigma(p2, many.n));
-  std::printf("  extracted to the front: 8 holes %.4f, 32 holes %.4f (+- %.4f); reaching the end %.4f, %.4f\n",
-              p1, p2, sigma, few.end / few.n, many.end / many.n);
+  const double sigma =
+      std::hypot(test::binomial_sigma(p1, few.n), test::binomial_sigma(p2, many.n));
+  std::printf(
+      "  extracted to the front: 8 holes %.4f, 32 holes %.4f (+- %.4f); reaching the end %.4f, "
+      "%.4f\n",
+      p1, p2, sigma, few.end / few.n, many.end / many.n);
   EXPECT_GT(p2 - p1, test::z_bound_one_sided(2) * sigma);
   // ...and less light is left at the far end.
   const double e1 = few.end / few.n, e2 = many.end / many.n;
-  EXPECT_GT(e1 - e2, test::z_bound_one_sided(2) * std::hypot(test::binomial_sigma(e1, few.n), test::binomial_sigma(e2, many.n)));
+  EXPECT_GT(e1 - e2, test::z_bound_one_sided(2) * std::hypot(test::binomial_sigma(e1, few.n),
+                                                             test::binomial_sigma(e2, many.n)));
   EXPECT_TRUE(few.closes);
   EXPECT_TRUE(many.closes);
   EXPECT_EQ(few.derived["hole_count"], 8);
@@ -83,23 +103,31 @@ TEST(perforated_extraction, more_holes_extract_more_light) {
 
 TEST(perforated_extraction, steeper_gradient_moves_output_to_the_far_end) {
   const auto graded = [](double ratio) {
-    return json{{"diameter", 3}, {"depth", 2}, {"count", 20}, {"distribution", "linear"},
-                {"density_ratio", ratio}, {"start", 10}, {"end", length - 5}};
+    return json{
+        {"diameter", 3},          {"depth", 2},  {"count", 20},      {"distribution", "linear"},
+        {"density_ratio", ratio}, {"start", 10}, {"end", length - 5}};
   };
   const bar_run flat = run_bar(graded(1.0), test::test_seed());
   const bar_run steep = run_bar(graded(6.0), hash_combine(test::test_seed(), 1));
-  // Share of the extracted light that leaves over the far half (binomial given the extracted count).
+  // Share of the extracted light that leaves over the far half (binomial given the extracted
+  // count).
   const double q1 = flat.far_half / flat.front, q2 = steep.far_half / steep.front;
-  const double sigma = std::hypot(test::binomial_sigma(q1, flat.front), test::binomial_sigma(q2, steep.front));
-  std::printf("  far-half share of the output: ratio 1 %.4f, ratio 6 %.4f (+- %.4f); extracted %.4f, %.4f\n", q1,
-              q2, sigma, flat.front / flat.n, steep.front / steep.n);
+  const double sigma =
+      std::hypot(test::binomial_sigma(q1, flat.front), test::binomial_sigma(q2, steep.front));
+  std::printf(
+      "  far-half share of the output: ratio 1 %.4f, ratio 6 %.4f (+- %.4f); extracted %.4f, "
+      "%.4f\n",
+      q1, q2, sigma, flat.front / flat.n, steep.front / steep.n);
   EXPECT_GT(q2 - q1, test::z_bound_one_sided() * sigma);
   EXPECT_TRUE(flat.closes && steep.closes);
 }
 
 TEST(perforated_extraction, explicit_positions_are_used_as_given) {
-  const json holes = {{"distribution", "list"}, {"diameter", 2}, {"depth", 1.5},
-                      {"positions", {{{"z", 150}}, {{"z", 40}, {"diameter", 4}}, {{"z", 90}, {"depth", 3}}}}};
+  const json holes = {
+      {"distribution", "list"},
+      {"diameter", 2},
+      {"depth", 1.5},
+      {"positions", {{{"z", 150}}, {{"z", 40}, {"diameter", 4}}, {{"z", 90}, {"depth", 3}}}}};
   const bar_run r = run_bar(holes, test::test_seed());
   const json& h = r.derived["holes"];
   ASSERT_EQ(h.size(), 3u);  // sorted along the guide

@@ -72,7 +72,8 @@ prism_run run_prism(double theta, double absorption_per_mm, uint64_t photons, ui
   out.leaked = double(r.ledger.escaped) / out.emitted;
   out.bulk = double(r.ledger.absorbed_bulk[0]) / out.emitted;
   out.trapped = double(r.ledger.terminated) / out.emitted;
-  out.closes = r.ledger.closes() && r.ledger.absorbed_surface[pmma] == 0 && r.ledger.absorbed_detector_back == 0;
+  out.closes = r.ledger.closes() && r.ledger.absorbed_surface[pmma] == 0 &&
+               r.ledger.absorbed_detector_back == 0;
   return out;
 }
 
@@ -93,10 +94,13 @@ TEST(prism_pipe_acceptance, guided_inside_the_acceptance_angle) {
   // Inside: below 1e-3 of the light leaks through the wall in ten diameters.
   const std::vector<double> angles = {5, 15, 22};
   for (size_t i = 0; i < angles.size(); ++i) {
-    const prism_run r = run_prism(deg_to_rad(angles[i]), 0.0, photons, hash_combine(test::test_seed(), i));
-    std::printf("  theta %4.1f: exit %.4f, back through the entrance %.4f, leaked %.5f, trapped %.5f\n",
-                angles[i], r.exit, r.back, r.leaked, r.trapped);
-    EXPECT_TRUE(below(r.leaked + r.trapped, 1e-3, r.emitted, int(angles.size()))) << angles[i] << " deg: " << r.leaked;
+    const prism_run r =
+        run_prism(deg_to_rad(angles[i]), 0.0, photons, hash_combine(test::test_seed(), i));
+    std::printf(
+        "  theta %4.1f: exit %.4f, back through the entrance %.4f, leaked %.5f, trapped %.5f\n",
+        angles[i], r.exit, r.back, r.leaked, r.trapped);
+    EXPECT_TRUE(below(r.leaked + r.trapped, 1e-3, r.emitted, int(angles.size())))
+        << angles[i] << " deg: " << r.leaked;
     EXPECT_TRUE(r.closes);
     EXPECT_NEAR(r.exit + r.back + r.leaked + r.trapped, 1.0, 1e-12);  // nothing else can happen
   }
@@ -109,17 +113,20 @@ TEST(prism_pipe_acceptance, transmission_falls_steeply_beyond_theta_max) {
   const std::vector<double> floor_or_ceiling = {2e-3, 2e-3, 5e-2, 0.3};
   std::vector<prism_run> runs;
   for (size_t i = 0; i < angles.size(); ++i) {
-    runs.push_back(run_prism(deg_to_rad(angles[i]), 0.0, photons, hash_combine(test::test_seed(), i)));
+    runs.push_back(
+        run_prism(deg_to_rad(angles[i]), 0.0, photons, hash_combine(test::test_seed(), i)));
     std::printf("  theta %4.1f: exit %.4f, leaked %.5f\n", angles[i], runs[i].exit, runs[i].leaked);
   }
   const int m = int(angles.size());
   EXPECT_TRUE(below(runs[0].leaked, floor_or_ceiling[0], photons, m)) << runs[0].leaked;
   for (size_t i = 1; i < angles.size(); ++i)
-    EXPECT_TRUE(above(runs[i].leaked, floor_or_ceiling[i], photons, m)) << angles[i] << " deg: " << runs[i].leaked;
+    EXPECT_TRUE(above(runs[i].leaked, floor_or_ceiling[i], photons, m))
+        << angles[i] << " deg: " << runs[i].leaked;
   for (size_t i = 1; i < angles.size(); ++i) {
     // Each step down in exit transmission is significant (difference of two binomials).
     const double diff = runs[i - 1].exit - runs[i].exit;
-    const double sigma = std::hypot(test::binomial_sigma(runs[i - 1].exit, photons), test::binomial_sigma(runs[i].exit, photons));
+    const double sigma = std::hypot(test::binomial_sigma(runs[i - 1].exit, photons),
+                                    test::binomial_sigma(runs[i].exit, photons));
     EXPECT_GT(diff, test::z_bound_one_sided(m) * sigma) << angles[i - 1] << " -> " << angles[i];
   }
 }
@@ -128,8 +135,8 @@ TEST(prism_pipe_acceptance, bulk_absorption_is_the_only_loss_inside) {
   // A strongly absorbing film (1e-3 / mm) at 15 deg: light is lost to the film's bulk, not
   // through the wall; emitted = exit + back + bulk + leaked exactly.
   const prism_run r = run_prism(deg_to_rad(15.0), 1e-3, photons, test::test_seed());
-  std::printf("  absorbing film, theta 15: exit %.4f, back %.4f, bulk %.4f, leaked %.5f\n", r.exit, r.back,
-              r.bulk, r.leaked);
+  std::printf("  absorbing film, theta 15: exit %.4f, back %.4f, bulk %.4f, leaked %.5f\n", r.exit,
+              r.back, r.bulk, r.leaked);
   EXPECT_TRUE(r.closes);
   EXPECT_NEAR(r.exit + r.back + r.bulk + r.leaked + r.trapped, 1.0, 1e-12);
   EXPECT_TRUE(above(r.bulk, 1e-3, r.emitted, 2)) << r.bulk;
