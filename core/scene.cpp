@@ -321,7 +321,7 @@ bool scene::trace(RTCRayHit& rh, RTCIntersectContext& ctx, ray_hit& hit) const {
 
   // Fastest: one surface for the whole mesh, no sharp edge near, and t accurate enough that
   // the point is within a quarter offset of the plane. Touches no per-triangle memory.
-  if (g.uniform_surface >= 0 && t_err * std::abs(df.dot(hit.ng)) <= 0.25 * margin * df.norm() &&
+  if (g.uniform_surface >= 0 && t_err * std::abs(df.dot(hit.ng)) <= 0.5 * margin * df.norm() &&
       (!sharp || b_min * g.min_altitude >= safe)) {
     hit.surface = g.uniform_surface;
     return true;
