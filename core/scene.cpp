@@ -187,7 +187,9 @@ void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface)
     const vec3 n = (b - a).cross(c - a);
     const double area2 = n.norm();
     triangle_info& ti = rec.info[f];
-    ti.d = area2 > 0.0 ? n.dot(a) / area2 : 0.0;
+    const Eigen::Vector3f nf = area2 > 0.0 ? Eigen::Vector3f(vec3(n / area2).cast<float>()) : Eigen::Vector3f::UnitZ();
+    for (int k = 0; k < 3; ++k) ti.n[k] = nf[k];
+    ti.d = nf.cast<double>().dot(a);
     const double edge[3] = {(c - b).norm(), (c - a).norm(), (b - a).norm()};
     for (int k = 0; k < 3; ++k) ti.h[k] = edge[k] > 0.0 ? float(area2 / edge[k]) : 0.0f;
     ti.surface = face_surface[f];
@@ -329,7 +331,10 @@ bool scene::trace(RTCRayHit& rh, RTCIntersectContext& ctx, ray_hit& hit) const {
   // Otherwise one cache line per triangle: surface id, plane and altitudes.
   const triangle_info& ti = g.info[rh.hit.primID];
   hit.surface = ti.surface;
-  hit.p -= (hit.ng.dot(hit.p) - ti.d) * hit.ng;  // onto the plane, in double
+  // Onto the plane, in double, with the normal its offset was computed with (Embree's float
+  // normal and a double plane offset disagree by up to 5e-4 mm at 300 mm from the origin).
+  hit.ng = vec3(ti.n[0], ti.n[1], ti.n[2]);
+  hit.p -= (hit.ng.dot(hit.p) - ti.d) * hit.ng;
   if (!sharp || (b0 * ti.h[0] >= safe && u * ti.h[1] >= safe && v * ti.h[2] >= safe)) return true;
 
   // Near an edge: rebuild the point from barycentrics on the exact triangle and keep it one

@@ -128,10 +128,11 @@ class scene {
   media_stack media_at(const vec3& p) const;
 
  private:
-  // What a hit needs of its triangle beyond Embree's own hit record, in half a cache line:
+  // What a hit needs of its triangle beyond Embree's own hit record, in 40 bytes:
   // fetching the vertices instead costs dependent cache misses per hit on large meshes.
-  struct alignas(32) triangle_info {
-    double d;        // plane offset n.v0 (n the unit winding normal)
+  struct triangle_info {
+    double d;        // plane offset n.v0, with exactly the n below, so projections are consistent
+    float n[3];      // unit winding normal
     float h[3];      // altitude onto the edge opposite vertex k (mm)
     int32_t surface;
   };

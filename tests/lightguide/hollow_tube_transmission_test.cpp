@@ -384,15 +384,9 @@ TEST(hollow_tube_transmission, rectangular_collimated_matches_per_axis_formula) 
 
 // R = 1 wall and entrance cap, absorbing exit cap: every photon must end at the exit cap (or
 // hit the bounce cap); one that leaks through the wall escapes.
-//
-// DISABLED: fails on core since 630c005 (2776 of 50000 photons escape from the circular tube,
-// 4 from the rectangular one). scene::trace projects the hit point onto the triangle's plane as
-// p -= (ng.p - d) ng with ng Embree's float normal but d = n.v0 from the double normal: the
-// mismatch (ng - n).v0 moves p up to 5e-4 mm off the plane at 200-400 mm from the origin, more
-// than the 4e-4 mm ray offset, so the reflected ray starts behind the wall and escapes. With the
-// projection done with one normal (p -= ((p - v0).n) n) no photon escapes in 20000. Enable once
-// core projects consistently.
-TEST(hollow_tube_transmission, DISABLED_closed_ideal_mirror_tube_with_bends_delivers_everything) {
+// (Regression: a hit-point projection that mixed Embree's float normal with a plane offset from
+// the double normal once let 2776 of 50000 photons out of the circular tube.)
+TEST(hollow_tube_transmission, closed_ideal_mirror_tube_with_bends_delivers_everything) {
   for (const char* section : {R"("radius": 40, "segments": 128)", R"("width": 60, "height": 30)"}) {
     const std::string text = std::string(R"({"name": "closed tube",
       "materials": {"ideal": {"type": "mirror", "reflectance": 1}},
