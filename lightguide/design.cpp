@@ -99,11 +99,16 @@ design load_design_from_text(const std::string& text, const std::string& file,
     s.path.samples_per_pass = int(solver.integer_in("samples_per_pass", 1, 1, 1'000'000));
   if (path_only("max_depth")) s.path.max_depth = int(solver.integer_in("max_depth", 1000, 1, 1'000'000));
   if (sppm_only("photons_per_pass")) {
-    if (solver.has("photons_per_pass") && solver.has("photons"))
-      solver.fail_key("photons_per_pass", "give photons or photons_per_pass, not both");
+    const bool both = solver.has("photons_per_pass") && solver.has("photons");
     const int64_t fallback = int64_t((s.photons + uint64_t(p.passes) - 1) / uint64_t(p.passes));
     p.photons_per_pass = uint64_t(solver.integer_in("photons_per_pass", fallback, 1, 1'000'000'000'000));
+    // Both may be given when they agree (as in a resolved spec written by a run).
+    if (both && p.photons_per_pass * uint64_t(p.passes) != s.photons)
+      solver.fail_key("photons_per_pass", "photons must equal passes x photons_per_pass (" +
+                                              std::to_string(p.photons_per_pass * uint64_t(p.passes)) +
+                                              "), or give only one of them");
     s.photons = p.photons_per_pass * uint64_t(p.passes);
+    solver.record("photons", s.photons);
   }
   if (sppm_only("alpha")) p.alpha = solver.number_in("alpha", p.alpha, 0.0, 1.0, true, true);
   if (sppm_only("alpha_cone")) p.alpha_cone = solver.number_in("alpha_cone", p.alpha_cone, 0.0, 1.0, true, true);

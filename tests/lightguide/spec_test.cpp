@@ -235,3 +235,21 @@ TEST(spec_physics, touching_index_matched_solids_behave_as_one_slab) {
 
 }  // namespace
 }  // namespace lg
+
+namespace lg {
+namespace {
+
+TEST(spec, resolved_spec_loads_again_to_the_same_settings) {
+  const design d = load_design_from_text(valid_spec, "spec.json", ".");
+  const design again = load_design_from_text(d.resolved.dump(), "resolved.json", ".");
+  EXPECT_EQ(again.solver.photons, d.solver.photons);
+  EXPECT_EQ(again.solver.sppm.photons_per_pass, d.solver.sppm.photons_per_pass);
+  EXPECT_EQ(again.resolved, d.resolved);
+  json j = d.resolved;
+  j["solver"]["photons"] = 5000;  // disagrees with passes x photons_per_pass
+  EXPECT_NE(error_of(j).find("/solver/photons_per_pass: photons must equal passes x photons_per_pass"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace lg
