@@ -2,8 +2,11 @@
 //   lightguide run SPEC -o DIR [--photons N] [--seed S] [--threads T] [--quiet]
 //   lightguide validate SPEC
 //   lightguide mesh SPEC -o FILE [--detectors]   (cli/mesh_command.cpp)
-// Exit codes: 0 success, 1 runtime failure, 2 bad spec or bad arguments.
+// Exit codes: 0 success, 1 runtime failure, 2 bad spec or bad arguments, 130 interrupted
+// (SIGINT/SIGTERM; the results computed so far are written, marked "complete": false).
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +20,18 @@
 namespace {
 
 constexpr int exit_spec_error = 2;
+constexpr int exit_interrupted = 130;
+
+// SIGINT/SIGTERM ask the solver to stop at the next photon chunk or pass; the results so far
+// are written as usual, marked incomplete. A second signal ends the process at once.
+std::atomic<bool> interrupted{false};
+
+extern "C" void on_signal(int sig) {
+  if (interrupted.exchange(true)) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
 
 void print_table(const lg::run_record& r, const lg::run_report& rep, const std::string& dir) {
   const auto& L = rep.summary["ledger"];
@@ -81,11 +96,13 @@ int run_command(const std::string& spec, const std::string& out, std::optional<u
     ts.max_bounces = d.solver.max_bounces;
     ts.batches = d.solver.batches;
     ts.progress = [&](uint64_t done, uint64_t total) { bar.update(done, total); };
+    ts.cancel = &interrupted;
     rec.result = lg::trace_photons(*d.scn, ts);
   } else if (d.solver.method == lg::solver_method::path) {
     rec.method = "path";
     lg::path_settings ps = d.solver.path;
     ps.progress = [&](int done, int total) { bar.update(uint64_t(done), uint64_t(total)); };
+    ps.cancel = &interrupted;
     const lg::path_result pr = lg::run_path_tracer(*d.scn, ps);
     // Same shape as the SPPM output; cells of a path-traced detector are independent.
     lg::sppm_result as;
@@ -115,6 +132,7 @@ int run_command(const std::string& spec, const std::string& out, std::optional<u
     lg::sppm_settings ss = d.solver.sppm;
     rec.resolved_spec["solver"]["photons_per_pass"] = ss.photons_per_pass;
     ss.progress = [&](int done, int total) { bar.update(uint64_t(done), uint64_t(total)); };
+    ss.cancel = &interrupted;
     rec.sppm = lg::run_sppm(*d.scn, ss);
     rec.result = rec.sppm->photons;
     rec.result.seconds = rec.sppm->seconds;
@@ -123,6 +141,11 @@ int run_command(const std::string& spec, const std::string& out, std::optional<u
 
   const lg::run_report rep = lg::reduce_run(rec);
   lg::write_results(out, rec, rep);
+  if (interrupted.load()) {
+    std::fprintf(stderr, "interrupted: wrote what was computed (\"complete\": false) to %s\n",
+                 out.c_str());
+    return exit_interrupted;
+  }
   if (!quiet) print_table(rec, rep, out);
   else std::printf("results in %s\n", out.c_str());
   return 0;
@@ -166,6 +189,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : exit_spec_error;
   }
 
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   try {
     if (*run) return run_command(spec, out, photons, seed, threads, quiet);
     if (mesh.app->parsed()) return mesh.run();

@@ -1,7 +1,9 @@
 // The lightguide command end to end: every bundled example runs, results are complete and
 // consistent, bad specs exit 2 and write nothing, and thread count does not change results.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -131,6 +133,50 @@ TEST(cli, one_and_two_threads_give_identical_results) {
   // Byte-identical: timings live in timing.json, not in the summary.
   EXPECT_EQ(read_text(a / "summary.json"), read_text(b / "summary.json"));
   EXPECT_EQ(read_text(a / "exit.csv"), read_text(b / "exit.csv"));
+}
+
+// Starts the command, sends `sig` after `delay_ms`, returns its exit status.
+int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string exe = LIGHTGUIDE_EXE;
+    argv.push_back(exe.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  usleep(useconds_t(delay_ms) * 1000);
+  kill(pid, sig);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+TEST(cli, interrupted_run_writes_complete_false_results_and_exits_130) {
+  const fs::path spec = fs::path(LIGHTGUIDE_EXAMPLES) / "pmma_rod_led.json";
+  for (const auto& [method, sig] : {std::pair{"forward", SIGINT}, std::pair{"sppm", SIGTERM}}) {
+    const fs::path dir = fresh_dir(std::string("interrupt_") + method);
+    fs::create_directories(dir);
+    json j = read_json(spec);
+    j["solver"] = {{"method", method}, {"photons", 2'000'000'000}};
+    if (std::string(method) == "sppm") j["solver"] = {{"passes", 100000}, {"photons_per_pass", 20000}};
+    std::ofstream(dir / "spec.json") << j.dump();
+    const fs::path out = dir / "results";
+    EXPECT_EQ(run_and_signal({"run", (dir / "spec.json").string(), "-o", out.string(), "-q"}, sig, 1500), 130)
+        << method;
+    const json s = read_json(out / "summary.json");
+    EXPECT_FALSE(s["complete"].get<bool>()) << method;
+    EXPECT_TRUE(s["ledger"]["closes"].get<bool>()) << method;
+    EXPECT_GT(s["photons"].get<uint64_t>(), 0u) << method;
+    EXPECT_TRUE(fs::exists(out / "exit.csv")) << method;
+    // No temporary files are left behind.
+    for (const auto& e : fs::directory_iterator(out))
+      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
 }
 
 TEST(cli, bad_spec_exits_2_names_pointer_and_writes_nothing) {
