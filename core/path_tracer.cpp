@@ -161,11 +161,7 @@ class path_tracer {
       ++segments;
       const double t_hit = hit ? h.t : std::numeric_limits<double>::infinity();
       double t_emit = t_hit;
-      int src = -1;
-      for (size_t i = 0; i < s_.sources().size(); ++i) {
-        double t;
-        if (s_.sources()[i]->intersect_emitter(o, d, t_emit, t)) t_emit = t, src = int(i);
-      }
+      const int src = s_.nearest_area_source(o, d, t_emit);
       const int cur = media.top();
       if (cur >= 0 && s_.media()[cur].absorption_per_mm > 0.0 && std::isfinite(t_emit))
         beta *= std::exp(-s_.media()[cur].absorption_per_mm * t_emit);

@@ -99,14 +99,7 @@ trace_result trace_photons(const scene& s, const trace_settings& st) {
 
   trace_result res;
   tallies total = tr.make_tallies();
-  for (const tallies& t : local) {
-    total.ledger.merge(t.ledger);
-    total.segments += t.segments;
-    for (size_t b = 0; b < total.batch_photons.size(); ++b) total.batch_photons[b] += t.batch_photons[b];
-    for (size_t d = 0; d < total.detectors.size(); ++d)
-      for (size_t k = 0; k < total.detectors[d].counts.size(); ++k)
-        total.detectors[d].counts[k] += t.detectors[d].counts[k];
-  }
+  for (const tallies& t : local) total.merge(t);
   // Per-photon flux over the photons actually traced, so a cancelled run stays unbiased.
   res.photon_flux_lm = s.total_flux_lm() / double(std::max<uint64_t>(1, total.ledger.emitted));
   res.photons_requested = st.photons;

@@ -10,12 +10,21 @@
 
 namespace lg {
 
-// Per-thread accumulators, merged once at the end.
+// Per-thread accumulators, merged once at the end (integer sums: order does not matter).
 struct tallies {
   photon_ledger ledger;
   std::vector<detector_counts> detectors;
   std::vector<uint64_t> batch_photons;
   uint64_t segments = 0;
+
+  void merge(const tallies& t) {
+    ledger.merge(t.ledger);
+    segments += t.segments;
+    for (size_t b = 0; b < batch_photons.size(); ++b) batch_photons[b] += t.batch_photons[b];
+    for (size_t d = 0; d < detectors.size(); ++d)
+      for (size_t k = 0; k < detectors[d].counts.size(); ++k)
+        detectors[d].counts[k] += t.detectors[d].counts[k];
+  }
 };
 
 // Detector frames resolved once, so the hot loop does no frame construction.

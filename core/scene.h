@@ -103,6 +103,9 @@ class scene {
                            double tfar, ray_hit& hit) const;
   // True when two solids' bounding boxes touch or overlap, so faces may coincide.
   bool solids_may_touch() const { return solids_may_touch_; }
+  // Area sources that are not geometry, seen by eye paths: the nearest front-side hit before
+  // t (which it lowers to that hit), or -1.
+  int nearest_area_source(const vec3& o, const vec3& d, double& t) const;
   // Origin for a new ray leaving point p on the side of normal n that `side` points to.
   static vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& side);
   static double offset_distance(const vec3& p);  // how far offset_origin moves off the surface

@@ -254,11 +254,7 @@ class sppm_solver {
       const double t_hit = hit ? h.t : std::numeric_limits<double>::infinity();
       // Area sources that are not scene geometry are seen directly.
       double t_emit = t_hit;
-      int src = -1;
-      for (size_t i = 0; i < s_.sources().size(); ++i) {
-        double t;
-        if (s_.sources()[i]->intersect_emitter(o, d, t_emit, t)) t_emit = t, src = int(i);
-      }
+      const int src = s_.nearest_area_source(o, d, t_emit);
       const int cur = media.top();
       if (cur >= 0 && s_.media()[cur].absorption_per_mm > 0.0)
         beta *= std::exp(-s_.media()[cur].absorption_per_mm * std::min(t_emit, 1e300));
@@ -402,14 +398,7 @@ class sppm_solver {
       res.cameras.push_back(std::move(img));
     }
     tallies total = tr.make_tallies();
-    for (const tallies& t : local) {
-      total.ledger.merge(t.ledger);
-      total.segments += t.segments;
-      for (size_t b = 0; b < total.batch_photons.size(); ++b) total.batch_photons[b] += t.batch_photons[b];
-      for (size_t d = 0; d < total.detectors.size(); ++d)
-        for (size_t k = 0; k < total.detectors[d].counts.size(); ++k)
-          total.detectors[d].counts[k] += t.detectors[d].counts[k];
-    }
+    for (const tallies& t : local) total.merge(t);
     trace_result& pr = res.photons;
     pr.photon_flux_lm = s_.total_flux_lm() / double(std::max<uint64_t>(1, total.ledger.emitted));
     pr.photons_requested = uint64_t(st_.passes) * st_.photons_per_pass;
