@@ -1,6 +1,7 @@
 add_library(lightguide_analysis
   detector_stats.cpp
   results.cpp
+  uniformity.cpp
 )
 target_include_directories(lightguide_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lightguide_analysis PUBLIC lightguide_core nlohmann_json::nlohmann_json)

@@ -34,6 +34,14 @@ void commit_temp(const std::string& tmp, const std::string& path) {
 
 }  // namespace
 
+const nlohmann::json& detector_spec_entry(const nlohmann::json& spec, const std::string& id) {
+  static const nlohmann::json none;
+  if (!spec.contains("detectors") || !spec["detectors"].is_array()) return none;
+  for (const auto& e : spec["detectors"])
+    if (e.is_object() && e.contains("id") && e["id"] == id) return e;
+  return none;
+}
+
 void write_file_atomic(const std::string& path, const std::string& text) {
   const std::string tmp = temp_name(path);
   {
@@ -77,6 +85,7 @@ run_report reduce_run(const run_record& r) {
         {"escaped", L.escaped},
         {"terminated", L.terminated}}},
       {"closes", L.closes()},
+      {"fractions", loss_breakdown_json(L, r.material_names, r.medium_names)},
   };
 
   const auto detector_json = [&](const detector_stats& s, const irradiance_plane& d) {
@@ -94,6 +103,13 @@ run_report reduce_run(const run_record& r) {
   json detectors = json::object();
   for (size_t i = 0; i < r.detectors.size(); ++i) {
     const auto& d = r.detectors[i];
+    const json& entry = detector_spec_entry(r.resolved_spec, d.id);
+    cell_range roi = full_grid(d.nx, d.ny);
+    if (entry.contains("uniformity_roi_mm")) {
+      const auto& b = entry["uniformity_roi_mm"];
+      roi = roi_cells(d, b[0].get<double>(), b[1].get<double>(), b[2].get<double>(), b[3].get<double>());
+    }
+    const json targets = entry.contains("uniformity_targets") ? entry["uniformity_targets"] : json();
     const bool has_photons = t.ledger.emitted > 0;  // not for the path tracer
     detector_stats hist =
         has_photons ? reduce_detector(d, t.detectors[i], t, r.emitted_lm) : detector_stats{};
@@ -110,10 +126,16 @@ run_report reduce_run(const run_record& r) {
       j["estimator"] = r.method;
       // The same photons binned by cell: an independent check of the SPPM estimate.
       if (has_photons) j["histogram"] = hist_json;
+      uniformity_result u = uniformity_from_cells(s.cell_lux, d.nx, roi, r.seed);
+      j["uniformity"] = uniformity_json(u, targets);
+      rep.uniformity.push_back(std::move(u));
       detectors[d.id] = j;
       rep.detectors.push_back(std::move(s));
     } else {
       hist_json["estimator"] = "histogram";
+      uniformity_result u = uniformity_from_batches(t.detectors[i], d.nx, t.batch_photons, roi);
+      hist_json["uniformity"] = uniformity_json(u, targets);
+      rep.uniformity.push_back(std::move(u));
       detectors[d.id] = hist_json;
       rep.detectors.push_back(std::move(hist));
     }
@@ -170,7 +192,8 @@ run_report reduce_run(const run_record& r) {
   return rep;
 }
 
-void write_results(const std::string& dir, const run_record& r, const run_report& rep) {
+void write_results(const std::string& dir, const run_record& r, const run_report& rep,
+                   const write_options& opt) {
   std::filesystem::create_directories(dir);
   for (size_t i = 0; i < r.detectors.size(); ++i) {
     const irradiance_plane& d = r.detectors[i];
@@ -194,6 +217,25 @@ void write_results(const std::string& dir, const run_record& r, const run_report
         csv << d.cell_x(ix) << ',' << d.cell_y(iy) << ',' << e.value << ',' << e.stderr_ << '\n';
       }
     write_file_atomic((std::filesystem::path(dir) / (d.id + ".csv")).string(), csv.str());
+    if (opt.csv_grid) {
+      // Matrix form for spreadsheets: rows from the +y edge down, as the map is viewed.
+      std::ostringstream g;
+      g.precision(8);
+      g << "# lightguide irradiance detector '" << d.id << "' of spec '" << r.spec_name << "' ("
+        << r.spec_file << ")\n"
+        << "# illuminance in lux (lm/m^2); first row: cell centre x_mm, first column: cell "
+           "centre y_mm (detector frame), top row = +y edge\n"
+        << "# standard errors are in " << d.id << ".csv\n"
+        << "y_mm\\x_mm";
+      for (int ix = 0; ix < d.nx; ++ix) g << ',' << d.cell_x(ix);
+      g << '\n';
+      for (int iy = d.ny - 1; iy >= 0; --iy) {
+        g << d.cell_y(iy);
+        for (int ix = 0; ix < d.nx; ++ix) g << ',' << s.cell_lux[size_t(iy) * d.nx + ix].value;
+        g << '\n';
+      }
+      write_file_atomic((std::filesystem::path(dir) / (d.id + "_grid.csv")).string(), g.str());
+    }
 
     // EXR rows run top to bottom: the top row is the detector's +y edge.
     std::vector<float> img(size_t(d.nx) * d.ny);

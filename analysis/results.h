@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/detector_stats.h"
+#include "analysis/uniformity.h"
 #include "core/camera.h"
 #include "core/photon_tracer.h"
 #include "core/sppm.h"
@@ -42,12 +43,19 @@ struct camera_stats {
 struct run_report {
   nlohmann::json summary;
   std::vector<detector_stats> detectors;  // the primary estimate (sppm, or the histogram)
+  std::vector<uniformity_result> uniformity;  // per detector, of the primary estimate
   std::vector<camera_stats> cameras;
 };
 
 run_report reduce_run(const run_record& r);
+// The spec entry of detector `id` in a resolved spec (null if absent).
+const nlohmann::json& detector_spec_entry(const nlohmann::json& resolved_spec, const std::string& id);
+struct write_options {
+  bool csv_grid = false;  // also ID_grid.csv: matrix form, first row x and first column y (mm)
+};
 // Writes every result file into dir (created if missing).
-void write_results(const std::string& dir, const run_record& r, const run_report& rep);
+void write_results(const std::string& dir, const run_record& r, const run_report& rep,
+                   const write_options& opt = {});
 // Writes text to path atomically (temporary file, then rename).
 void write_file_atomic(const std::string& path, const std::string& text);
 

@@ -1,7 +1,8 @@
 // The lightguide command: a JSON design spec in, a results directory out.
-//   lightguide run SPEC -o DIR [--photons N] [--seed S] [--threads T] [--quiet]
+//   lightguide run SPEC -o DIR [--photons N] [--seed S] [--threads T] [--quiet] [--csv-grid]
 //   lightguide validate SPEC
 //   lightguide mesh SPEC -o FILE [--detectors]   (cli/mesh_command.cpp)
+//   lightguide compare SPEC... -o DIR             (cli/compare_command.cpp)
 // Exit codes: 0 success, 1 runtime failure, 2 bad spec or bad arguments, 130 interrupted
 // (SIGINT/SIGTERM; the results computed so far are written, marked "complete": false).
 #include <CLI/CLI.hpp>
@@ -13,6 +14,7 @@
 #include <iostream>
 
 #include "analysis/results.h"
+#include "cli/compare_command.h"
 #include "cli/mesh_command.h"
 #include "cli/progress_bar.h"
 #include "lightguide/design.h"
@@ -20,6 +22,28 @@
 namespace {
 
 constexpr int exit_spec_error = 2;
+
+// Uniformity metrics per detector, value ± stderr, with pass/FAIL where a target is set.
+void print_uniformity(const lg::run_report& rep) {
+  std::printf("  %-20s", "uniformity");
+  for (const char* m : lg::uniformity_metric_names) std::printf(" %19s", m);
+  std::printf("\n");
+  for (const auto& d : rep.detectors) {
+    const auto& u = rep.summary["detectors"][d.id]["uniformity"];
+    std::printf("  %-20s", d.id.c_str());
+    for (const char* m : lg::uniformity_metric_names) {
+      const auto& e = u[m];
+      char cell[64];
+      if (e["value"].is_null()) std::snprintf(cell, sizeof cell, "-");
+      else
+        std::snprintf(cell, sizeof cell, "%.3f±%.3f%s", e["value"].get<double>(),
+                      e["stderr"].get<double>(),
+                      e.contains("pass") ? (e["pass"].get<bool>() ? " ok" : " FAIL") : "");
+      std::printf(" %19s", cell);
+    }
+    std::printf("\n");
+  }
+}
 constexpr int exit_interrupted = 130;
 
 // SIGINT/SIGTERM ask the solver to stop at the next photon chunk or pass; the results so far
@@ -51,6 +75,7 @@ void print_table(const lg::run_record& r, const lg::run_report& rep, const std::
     for (const auto& d : rep.detectors)
       std::printf("  %-20s %12.5g %9.5f±%.5f %12.5g %12.5g %12.5g\n", d.id.c_str(), d.flux_lm.value,
                   d.efficiency.value, d.efficiency.stderr_, d.mean_lux, d.min_lux, d.max_lux);
+    print_uniformity(rep);
   }
   for (const auto& c : rep.cameras)
     std::printf("  camera %-13s mean %.5g cd/m^2 (min %.5g, max %.5g) over %d x %d pixels\n",
@@ -59,7 +84,8 @@ void print_table(const lg::run_record& r, const lg::run_report& rep, const std::
 }
 
 int run_command(const std::string& spec, const std::string& out, std::optional<uint64_t> photons,
-                std::optional<uint64_t> seed, std::optional<int> threads, bool quiet) {
+                std::optional<uint64_t> seed, std::optional<int> threads, bool quiet,
+                bool csv_grid) {
   lg::design d = lg::load_design(spec);  // spec errors surface before anything is written
   if (photons) {
     if (*photons < uint64_t(d.solver.batches))
@@ -140,7 +166,7 @@ int run_command(const std::string& spec, const std::string& out, std::optional<u
   bar.finish();
 
   const lg::run_report rep = lg::reduce_run(rec);
-  lg::write_results(out, rec, rep);
+  lg::write_results(out, rec, rep, {.csv_grid = csv_grid});
   if (interrupted.load()) {
     std::fprintf(stderr, "interrupted: wrote what was computed (\"complete\": false) to %s\n",
                  out.c_str());
@@ -168,7 +194,7 @@ int main(int argc, char** argv) {
   std::string spec, out;
   std::optional<uint64_t> photons, seed;
   std::optional<int> threads;
-  bool quiet = false;
+  bool quiet = false, csv_grid = false;
   auto* run = app.add_subcommand("run", "trace a design spec and write results");
   run->add_option("spec", spec, "design spec (JSON)")->required();
   run->add_option("-o,--output", out, "results directory")->required();
@@ -177,10 +203,12 @@ int main(int argc, char** argv) {
   run->add_option("--seed", seed, "random seed (overrides solver.seed)");
   run->add_option("--threads", threads, "worker threads, 0 = all cores")->check(CLI::Range(0, 1024));
   run->add_flag("-q,--quiet", quiet, "no progress bar or table");
+  run->add_flag("--csv-grid", csv_grid, "also write ID_grid.csv (matrix form) per detector");
 
   auto* validate = app.add_subcommand("validate", "check a design spec without running it");
   validate->add_option("spec", spec, "design spec (JSON)")->required();
   const lg::mesh_subcommand mesh = lg::add_mesh_command(app);
+  const lg::compare_subcommand compare = lg::add_compare_command(app);
 
   try {
     app.parse(argc, argv);
@@ -192,8 +220,9 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    if (*run) return run_command(spec, out, photons, seed, threads, quiet);
+    if (*run) return run_command(spec, out, photons, seed, threads, quiet, csv_grid);
     if (mesh.app->parsed()) return mesh.run();
+    if (compare.app->parsed()) return compare.run();
     return validate_command(spec);
   } catch (const lg::spec_error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -12,6 +12,7 @@ add_library(lightguide_spec
   spec_materials.cpp
   spec_node.cpp
   spec_sources.cpp
+  variants.cpp
 )
 target_include_directories(lightguide_spec PUBLIC ${PROJECT_SOURCE_DIR})
 # GCC 12 reports false -Warray-bounds positives inside nlohmann::json and std::map.

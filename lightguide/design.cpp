@@ -127,6 +127,7 @@ design load_design_from_text(const std::string& text, const std::string& file,
   if (s.method == solver_method::forward && !d.scn->cameras().empty())
     root.fail_key("detectors", "luminance cameras need method 'sppm' or 'path'");
 
+  d.variants = read_variants(root);
   report_unknown_keys(*ctx);
   d.scn->commit();
   d.resolved = ctx->resolved;

@@ -7,6 +7,8 @@
 //   sources    array   required  at least one source (see spec_sources.cpp)
 //   detectors  array   []        detectors (see spec_detectors.cpp)
 //   solver     object  {}        see solver_settings below
+//   variants   array   []        design variants for lightguide compare (lightguide/variants.h)
+//   sweep      object or array   parameter sweeps for lightguide compare (lightguide/variants.h)
 #pragma once
 
 #include <memory>
@@ -16,6 +18,7 @@
 #include "core/path_tracer.h"
 #include "core/sppm.h"
 #include "lightguide/spec_node.h"
+#include "lightguide/variants.h"
 
 namespace lg {
 
@@ -59,6 +62,7 @@ struct design {
   std::unique_ptr<scene> scn;
   solver_settings solver;
   json resolved;  // the spec as used, defaults filled in
+  std::vector<variant> variants;  // "base" first, then variants and sweep points
 };
 
 // Throws spec_error ("FILE: /pointer: message") on any problem, including unreadable files.

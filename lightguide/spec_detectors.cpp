@@ -4,6 +4,11 @@
 //     absorbing (bool, true): true stops photons; false is a virtual plane that counts and
 //     lets them pass. Counts photons arriving at its front side. Cells are reported in the
 //     detector's own frame: x along up x normal, y along up, origin at the centre.
+//     uniformity_roi_mm ([x_min, y_min, x_max, y_max], mm, whole grid): uniformity metrics
+//     over the cells whose centres lie inside (at least one must);
+//     uniformity_targets ({metric: number >= 0}, none): pass thresholds for min_over_max,
+//     min_over_mean, nine_point, thirteen_point (value >= target) and cv (value <= target);
+//     see analysis/uniformity.h.
 //   luminance_camera: id (string); position (vec3, mm); look_at (vec3, mm); up (vec3,
 //     [0,1,0]); fov_deg (deg, 40, (0, 170)): full vertical field of view; pixels ([w, h],
 //     [1, 4096] each). A pinhole camera estimating luminance (cd/m^2) per pixel; needs the
@@ -32,6 +37,44 @@ void read_camera(const spec_node& entry, build_state& st) {
   st.scn.add_camera(std::move(c));
 }
 
+// The names analysis/uniformity.h reports (kept here so the spec library needs no analysis).
+constexpr const char* uniformity_metrics[] = {"min_over_max", "min_over_mean", "cv", "nine_point",
+                                              "thirteen_point"};
+
+void read_uniformity_keys(const spec_node& entry, const irradiance_plane& d) {
+  if (entry.has("uniformity_targets")) {
+    const spec_node t = entry.child("uniformity_targets");
+    t.require_object();
+    for (const std::string& name : t.member_names()) {
+      bool known = false;
+      for (const char* m : uniformity_metrics) known = known || name == m;
+      if (!known)
+        t.fail_key(name, "unknown uniformity metric (valid: min_over_max, min_over_mean, cv, "
+                         "nine_point, thirteen_point)");
+      t.number_in(name, std::nullopt, 0.0, HUGE_VAL);
+    }
+    if (t.member_names().empty()) entry.record("uniformity_targets", json::object());
+  }
+  if (entry.has("uniformity_roi_mm")) {
+    const spec_node r = entry.child("uniformity_roi_mm");
+    const json& v = r.value();
+    if (!v.is_array() || v.size() != 4)
+      r.fail("must be [x_min, y_min, x_max, y_max] in mm, got " + json_type_name(v));
+    std::array<double, 4> b;
+    for (size_t i = 0; i < 4; ++i) {
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
+        r.element(i).fail("must be a finite number");
+      b[i] = v[i].get<double>();
+    }
+    if (!(b[0] < b[2]) || !(b[1] < b[3])) r.fail("needs x_min < x_max and y_min < y_max");
+    bool cx = false, cy = false;
+    for (int ix = 0; ix < d.nx; ++ix) cx = cx || (d.cell_x(ix) >= b[0] && d.cell_x(ix) <= b[2]);
+    for (int iy = 0; iy < d.ny; ++iy) cy = cy || (d.cell_y(iy) >= b[1] && d.cell_y(iy) <= b[3]);
+    if (!cx || !cy) r.fail("contains no cell centre of the detector");
+    entry.record("uniformity_roi_mm", v);
+  }
+}
+
 }  // namespace
 
 void read_detector_entry(const spec_node& entry, build_state& st) {
@@ -54,6 +97,7 @@ void read_detector_entry(const spec_node& entry, build_state& st) {
   d.nx = int(cells[0]);
   d.ny = int(cells[1]);
   d.absorbing = entry.boolean("absorbing", true);
+  read_uniformity_keys(entry, d);
   st.scn.add_detector(std::move(d));
 }
 

@@ -1,0 +1,9 @@
+include(GoogleTest)
+add_executable(analysis_tests
+  uniformity_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/core/stats.cpp
+)
+target_include_directories(analysis_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(analysis_tests PRIVATE lightguide_analysis GTest::gtest_main)
+target_compile_options(analysis_tests PRIVATE -Wno-array-bounds)
+gtest_discover_tests(analysis_tests DISCOVERY_TIMEOUT 60)

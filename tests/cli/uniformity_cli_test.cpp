@@ -1,0 +1,200 @@
+// lightguide run and the analysis outputs: uniformity metrics with targets in summary.json and
+// the table, the --csv-grid matrix, and spec errors for the uniformity keys.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct command_result {
+  int code;
+  std::string out;
+};
+
+command_result run_lightguide(const std::string& args) {
+  const std::string cmd = std::string(LIGHTGUIDE_EXE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+fs::path spec_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("lightguide_uniformity_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+json example(const std::string& file) {
+  std::ifstream in(fs::path(LIGHTGUIDE_EXAMPLES) / file);
+  return json::parse(in);
+}
+
+std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    // Fields split on commas outside double quotes ("" is a quote inside one).
+    std::vector<std::string> cells(1);
+    bool quoted = false;
+    for (size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (c == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"') cells.back() += line[++i];
+      else if (c == '"') quoted = !quoted;
+      else if (c == ',' && !quoted) cells.emplace_back();
+      else cells.back() += c;
+    }
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(cli_uniformity, metrics_targets_and_grid_csv) {
+  const fs::path dir = spec_dir("forward");
+  json j = example("point_over_plane.json");
+  j["solver"] = {{"method", "forward"}, {"photons", 40000}, {"seed", 3}};
+  // A 20 x 20 grid: a point source lights the centre most. Loose and impossible targets.
+  j["detectors"][0]["uniformity_targets"] = {{"min_over_max", 0.01}, {"cv", 0.0}};
+  std::ofstream(dir / "spec.json") << j.dump(2);
+  const auto r = run_lightguide("run " + (dir / "spec.json").string() + " -o " +
+                                (dir / "out").string() + " --csv-grid");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("thirteen_point"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAIL"), std::string::npos) << r.out;
+
+  std::ifstream in(dir / "out" / "summary.json");
+  const json s = json::parse(in);
+  const json& d = s["detectors"]["floor"];
+  const json& u = d["uniformity"];
+  for (const char* m : {"min_over_max", "min_over_mean", "cv", "nine_point", "thirteen_point"}) {
+    ASSERT_TRUE(u.contains(m)) << m;
+    EXPECT_GT(u[m]["stderr"].get<double>(), 0.0) << m;
+  }
+  EXPECT_NEAR(u["min_over_max"]["value"].get<double>(),
+              d["min_lux"].get<double>() / d["max_lux"].get<double>(), 1e-12);
+  EXPECT_TRUE(u["min_over_max"]["pass"].get<bool>());
+  EXPECT_FALSE(u["cv"]["pass"].get<bool>());
+  EXPECT_FALSE(u["pass"].get<bool>());
+  EXPECT_EQ(u["roi_cells"], json({0, 0, 20, 20}));
+  EXPECT_TRUE(s["ledger"]["fractions"].contains("detected"));
+
+  // The matrix holds the same values as the long form: row 1 is the +y edge.
+  const auto grid = csv_rows(dir / "out" / "floor_grid.csv");
+  const auto longf = csv_rows(dir / "out" / "floor.csv");
+  ASSERT_EQ(grid.size(), 21u);
+  ASSERT_EQ(grid[0].size(), 21u);
+  ASSERT_EQ(longf.size(), 401u);
+  for (int iy = 0; iy < 20; ++iy)
+    for (int ix = 0; ix < 20; ++ix) {
+      const auto& row = longf[1 + size_t(iy) * 20 + ix];
+      const auto& g = grid[size_t(20 - iy)];
+      EXPECT_EQ(std::stod(grid[0][size_t(ix) + 1]), std::stod(row[0]));
+      EXPECT_EQ(std::stod(g[0]), std::stod(row[1]));
+      EXPECT_EQ(std::stod(g[size_t(ix) + 1]), std::stod(row[2]));
+    }
+  std::ifstream gt(dir / "out" / "floor_grid.csv");
+  std::string first;
+  std::getline(gt, first);
+  EXPECT_NE(first.find("point"), std::string::npos) << "spec name in the header: " << first;
+}
+
+TEST(cli_uniformity, roi_and_bad_keys_name_the_pointer) {
+  const fs::path dir = spec_dir("roi");
+  json j = example("point_over_plane.json");
+  j["solver"] = {{"method", "forward"}, {"photons", 20000}};
+  const json size = j["detectors"][0]["size"];
+  const double w = size[0].get<double>(), h = size[1].get<double>();
+  j["detectors"][0]["uniformity_roi_mm"] = {-w / 4, -h / 4, w / 4, h / 4};
+  std::ofstream(dir / "spec.json") << j.dump(2);
+  const auto r = run_lightguide("run " + (dir / "spec.json").string() + " -o " +
+                                (dir / "out").string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(dir / "out" / "summary.json");
+  const json s = json::parse(in);
+  EXPECT_EQ(s["detectors"]["floor"]["uniformity"]["roi_cells"], json({5, 5, 15, 15}));
+
+  const auto expect_error = [&](const json& spec, const std::string& message) {
+    std::ofstream(dir / "bad.json") << spec.dump(2);
+    const auto b = run_lightguide("validate " + (dir / "bad.json").string());
+    EXPECT_EQ(b.code, 2) << b.out;
+    EXPECT_NE(b.out.find(message), std::string::npos) << b.out;
+  };
+  json bad = j;
+  bad["detectors"][0]["uniformity_targets"] = {{"min_over_maxx", 0.8}};
+  expect_error(bad, "/detectors/0/uniformity_targets/min_over_maxx: unknown uniformity metric");
+  bad = j;
+  bad["detectors"][0]["uniformity_roi_mm"] = {w, h, 2 * w, 2 * h};
+  expect_error(bad, "/detectors/0/uniformity_roi_mm: contains no cell centre");
+  bad = j;
+  bad["detectors"][0]["uniformity_targets"] = {{"cv", -1}};
+  expect_error(bad, "/detectors/0/uniformity_targets/cv: must be >= 0");
+}
+
+}  // namespace
+
+namespace {
+
+TEST(cli_compare, variants_and_sweep_reach_their_fields) {
+  const fs::path dir = spec_dir("compare_variants");
+  json j = example("point_over_plane.json");
+  j["solver"] = {{"method", "forward"}, {"photons", 20000}};
+  j["variants"] = {{{"name", "low"}, {"set", {{"/detectors/0/center", {0, 0, -50}}}}}};
+  j["sweep"] = {{"pointer", "/detectors/0/size/0"}, {"from", 200}, {"to", 600}, {"steps", 3}};
+  std::ofstream(dir / "spec.json") << j.dump(2);
+  const auto r = run_lightguide("compare " + (dir / "spec.json").string() + " -o " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("ranked by efficiency"), std::string::npos) << r.out;
+  const auto rows = csv_rows(dir / "out" / "comparison.csv");
+  ASSERT_EQ(rows.size(), 6u);  // header, base, low, 3 sweep points
+  EXPECT_EQ(rows[1][0], "base");
+  EXPECT_EQ(rows[2][0], "low");
+  EXPECT_EQ(rows[3][0], "0=200");
+  EXPECT_EQ(rows[5][0], "0=600");
+  for (size_t k = 1; k < rows.size(); ++k) {
+    std::ifstream in(dir / "out" / rows[k][0] / "summary.json");
+    const json s = json::parse(in);
+    EXPECT_EQ(std::stod(rows[k][2]), s["detectors"]["floor"]["efficiency"].get<double>()) << rows[k][0];
+  }
+  std::ifstream in(dir / "out" / "0=400" / "summary.json");
+  const json s = json::parse(in);
+  EXPECT_EQ(s["resolved_spec"]["detectors"][0]["size"][0].get<double>(), 400.0);
+  std::ifstream in2(dir / "out" / "low" / "summary.json");
+  EXPECT_EQ(json::parse(in2)["resolved_spec"]["detectors"][0]["center"], json({0, 0, -50}));
+
+  j["variants"][0]["set"] = {{"/detectors/0/centre", {0, 0, 1}}};
+  std::ofstream(dir / "bad.json") << j.dump(2);
+  const auto b = run_lightguide("compare " + (dir / "bad.json").string() + " -o " + (dir / "bad_out").string());
+  EXPECT_EQ(b.code, 2) << b.out;
+  EXPECT_NE(b.out.find("/variants/0/set: pointer '/detectors/0/centre' does not exist"), std::string::npos) << b.out;
+  EXPECT_FALSE(fs::exists(dir / "bad_out"));
+}
+
+TEST(cli_compare, two_bundled_examples) {
+  const fs::path dir = spec_dir("compare_examples");
+  const std::string a = (fs::path(LIGHTGUIDE_EXAMPLES) / "point_over_plane.json").string();
+  const std::string b = (fs::path(LIGHTGUIDE_EXAMPLES) / "led_bar_graded_holes.json").string();
+  const auto r = run_lightguide("compare " + a + " " + b + " -o " + (dir / "out").string() + " --photons 20000");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = csv_rows(dir / "out" / "comparison.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1][0], "point_over_plane");
+  EXPECT_EQ(rows[2][0], "led_bar_graded_holes");
+  EXPECT_EQ(rows[0].size(), rows[1].size());
+  EXPECT_EQ(rows[0].size(), rows[2].size());
+  for (const char* name : {"point_over_plane", "led_bar_graded_holes"})
+    EXPECT_TRUE(fs::exists(dir / "out" / name / "summary.json")) << name;
+}
+
+}  // namespace
