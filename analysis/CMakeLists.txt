@@ -1,5 +1,6 @@
 add_library(lightguide_analysis
   detector_stats.cpp
+  report_html.cpp
   results.cpp
   uniformity.cpp
 )

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/report_html.h"
 #include "core/exr_image.h"
 #include "core/png_image.h"
 
@@ -271,6 +272,7 @@ void write_results(const std::string& dir, const run_record& r, const run_report
   }
   write_file_atomic((std::filesystem::path(dir) / "summary.json").string(),
                     rep.summary.dump(2) + "\n");
+  write_file_atomic((std::filesystem::path(dir) / "report.html").string(), report_html(r, rep));
   // Timings vary run to run: kept apart so summary.json is byte-identical for a spec and seed.
   const nlohmann::json timing = {
       {"seconds", r.result.seconds},

@@ -108,6 +108,18 @@ TEST(cli_uniformity, metrics_targets_and_grid_csv) {
   std::string first;
   std::getline(gt, first);
   EXPECT_NE(first.find("point"), std::string::npos) << "spec name in the header: " << first;
+
+  // report.html: self-contained (nothing fetched), a heatmap per detector, the metric table.
+  std::ifstream ht(dir / "out" / "report.html");
+  std::ostringstream html;
+  html << ht.rdbuf();
+  const std::string page = html.str();
+  EXPECT_NE(page.find("</html>"), std::string::npos);
+  EXPECT_NE(page.find("floor (illuminance, lux)"), std::string::npos);
+  EXPECT_NE(page.find("thirteen_point"), std::string::npos);
+  EXPECT_NE(page.find("Energy ledger"), std::string::npos);
+  for (const char* external : {"src=", "href=", "url(", "@import", "<script", "<link"})
+    EXPECT_EQ(page.find(external), std::string::npos) << external;
 }
 
 TEST(cli_uniformity, roi_and_bad_keys_name_the_pointer) {
