@@ -1,6 +1,8 @@
 // The lightguide command end to end: every bundled example runs, results are complete and
 // consistent, bad specs exit 2 and write nothing, and thread count does not change results.
 #include <gtest/gtest.h>
+
+#include "tests/cli/cli_run.h"
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,20 +18,9 @@ using nlohmann::json;
 
 namespace {
 
-struct command_result {
-  int code;
-  std::string out;  // stdout and stderr
-};
+using lg::test::command_result;
 
-command_result run(const std::string& args) {
-  const std::string cmd = std::string(LIGHTGUIDE_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+command_result run(const std::string& args) { return lg::test::run_lightguide(args); }
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("lightguide_cli_test_" + name);

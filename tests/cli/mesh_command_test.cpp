@@ -1,5 +1,7 @@
 // lightguide mesh: the generated scene as a mesh file, one OBJ group per geometry id and role.
 #include <gtest/gtest.h>
+
+#include "tests/cli/cli_run.h"
 #include <sys/wait.h>
 
 #include <filesystem>
@@ -11,27 +13,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct command_result {
-  int code;
-  std::string out;
-};
+using lg::test::command_result;
 
-command_result run(const std::string& args) {
-  const std::string cmd = std::string(LIGHTGUIDE_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+command_result run(const std::string& args) { return lg::test::run_lightguide(args); }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("lightguide_mesh_test_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return lg::test::fresh_dir("mesh_test", name); }
 
 TEST(mesh_command, writes_obj_groups_per_id_and_role) {
   const fs::path dir = fresh_dir("obj");

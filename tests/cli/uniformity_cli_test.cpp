@@ -1,6 +1,8 @@
 // lightguide run and the analysis outputs: uniformity metrics with targets in summary.json and
 // the table, the --csv-grid matrix, and spec errors for the uniformity keys.
 #include <gtest/gtest.h>
+
+#include "tests/cli/cli_run.h"
 #include <sys/wait.h>
 
 #include <cmath>
@@ -14,27 +16,10 @@ using nlohmann::json;
 
 namespace {
 
-struct command_result {
-  int code;
-  std::string out;
-};
+using lg::test::command_result;
+using lg::test::run_lightguide;
 
-command_result run_lightguide(const std::string& args) {
-  const std::string cmd = std::string(LIGHTGUIDE_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-fs::path spec_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("lightguide_uniformity_test_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path spec_dir(const std::string& name) { return lg::test::fresh_dir("uniformity_test", name); }
 
 json example(const std::string& file) {
   std::ifstream in(fs::path(LIGHTGUIDE_EXAMPLES) / file);
