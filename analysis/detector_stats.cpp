@@ -28,7 +28,7 @@ estimate batch_estimate(const std::vector<uint64_t>& counts, const std::vector<u
   return e;
 }
 
-detector_stats reduce_detector(const irradiance_plane& d, const detector_counts& c,
+detector_stats reduce_detector(const irradiance_detector& d, const detector_counts& c,
                                const trace_result& r, double total_flux_lm) {
   detector_stats s;
   s.id = d.id;

@@ -31,7 +31,7 @@ struct detector_stats {
 };
 
 // From histogram counts (forward tracer, or the SPPM photons as a cross-check).
-detector_stats reduce_detector(const irradiance_plane& d, const detector_counts& c,
+detector_stats reduce_detector(const irradiance_detector& d, const detector_counts& c,
                                const trace_result& r, double total_flux_lm);
 // From per-cell estimates (SPPM) and a flux estimate.
 detector_stats detector_from_cells(const std::string& id, std::vector<estimate> cells,

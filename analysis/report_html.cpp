@@ -132,7 +132,7 @@ std::string report_html(const run_record& r, const run_report& rep) {
     h << "</table>\n<p>Standard errors: " << escape(rep.uniformity.empty() ? "" : rep.uniformity[0].uncertainty)
       << " (metrics); efficiency from independent batches or passes.</p>\n";
     for (size_t i = 0; i < rep.detectors.size(); ++i) {
-      const irradiance_plane& d = r.detectors[i];
+      const irradiance_detector& d = r.detectors[i];
       std::vector<double> v(size_t(d.nx) * d.ny);
       for (int iy = 0; iy < d.ny; ++iy)  // top row = +y edge
         for (int ix = 0; ix < d.nx; ++ix)

@@ -58,6 +58,29 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   commit_temp(tmp, path);
 }
 
+// The scene's warnings plus what the results show: detectors left dark, photons stopped by
+// the bounce cap (their light is neither delivered nor lost anywhere the designer can see).
+static nlohmann::json run_warnings(const run_record& r, const run_report& rep) {
+  nlohmann::json w = nlohmann::json::array();
+  for (const std::string& s : r.warnings) w.push_back(s);
+  const photon_ledger& L = r.result.ledger;
+  for (const detector_stats& d : rep.detectors)
+    if (d.flux_lm.value == 0.0 && (L.emitted > 0 || r.method == "path"))
+      w.push_back("detector '" + d.id + "' received no light" +
+                  (L.emitted > 0 ? " from " + std::to_string(L.emitted) + " photons" : "") +
+                  ": check its position and that its front side (normal, or a cylinder's "
+                  "inside) faces the light");
+  if (L.emitted > 0 && double(L.terminated) > 0.001 * double(L.emitted)) {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "%.2f%% of the photons reached the bounce cap (solver.max_bounces) and were "
+                  "terminated: raise it if the guide needs more reflections",
+                  100.0 * double(L.terminated) / double(L.emitted));
+    w.push_back(b);
+  }
+  return w;
+}
+
 run_report reduce_run(const run_record& r) {
   run_report rep;
   const trace_result& t = r.result;
@@ -77,6 +100,7 @@ run_report reduce_run(const run_record& r) {
       {"detected_lm", L.detected * w},
       {"absorbed_lm", L.absorbed() * w},
       {"escaped_lm", L.escaped * w},
+      {"returned_lm", L.returned * w},
       {"terminated_lm", L.terminated * w},
       {"absorbed_by", absorbed_by},
       {"photons",
@@ -84,13 +108,14 @@ run_report reduce_run(const run_record& r) {
         {"detected", L.detected},
         {"absorbed", L.absorbed()},
         {"escaped", L.escaped},
+        {"returned", L.returned},
         {"terminated", L.terminated}}},
       {"closes", L.closes()},
       {"fractions", loss_breakdown_json(L, r.material_names, r.medium_names)},
   };
 
-  const auto detector_json = [&](const detector_stats& s, const irradiance_plane& d) {
-    return json{{"flux_lm", s.flux_lm.value},
+  const auto detector_json = [&](const detector_stats& s, const irradiance_detector& d) {
+    json j{{"flux_lm", s.flux_lm.value},
                 {"flux_stderr_lm", s.flux_lm.stderr_},
                 {"efficiency", s.efficiency.value},
                 {"efficiency_stderr", s.efficiency.stderr_},
@@ -100,6 +125,11 @@ run_report reduce_run(const run_record& r) {
                 {"cells", {d.nx, d.ny}},
                 {"size_mm", {d.width, d.height}},
                 {"absorbing", d.absorbing}};
+    if (d.shape == detector_shape::cylinder) {
+      j["shape"] = "cylinder";
+      j["radius_mm"] = d.radius;
+    }
+    return j;
   };
   json detectors = json::object();
   for (size_t i = 0; i < r.detectors.size(); ++i) {
@@ -183,6 +213,7 @@ run_report reduce_run(const run_record& r) {
       {"cameras", cameras},
       {"resolved_spec", r.resolved_spec},
   };
+  rep.summary["warnings"] = run_warnings(r, rep);
   if (r.sppm && r.method == "path") {
     rep.summary["path"] = {{"passes_done", r.sppm->passes_done}};
   } else if (r.sppm) {
@@ -197,13 +228,16 @@ void write_results(const std::string& dir, const run_record& r, const run_report
                    const write_options& opt) {
   std::filesystem::create_directories(dir);
   for (size_t i = 0; i < r.detectors.size(); ++i) {
-    const irradiance_plane& d = r.detectors[i];
+    const irradiance_detector& d = r.detectors[i];
     const detector_stats& s = rep.detectors[i];
     std::ostringstream csv;
     csv.precision(8);
     csv << "# lightguide irradiance detector '" << d.id << "' of spec '" << r.spec_name << "' ("
         << r.spec_file << ")\n"
-        << "# x_mm, y_mm: cell centre in the detector frame (x = up x normal, y = up), mm\n"
+        << (d.shape == detector_shape::cylinder
+                ? "# x_mm, y_mm: cell centre on the unrolled cylinder: x along the axis from its "
+                  "middle, y = arc length from azimuth 0 (up) towards axis x up, mm\n"
+                : "# x_mm, y_mm: cell centre in the detector frame (x = up x normal, y = up), mm\n")
         << "# illuminance_lux: lm/m^2 on the front side ("
         << (r.sppm ? "SPPM estimate" : "photon histogram") << "); stderr_lux: standard error from "
         << (r.sppm ? std::to_string(r.sppm->passes_done) + " independent passes"

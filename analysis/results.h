@@ -23,7 +23,7 @@ struct run_record {
   nlohmann::json resolved_spec;
   std::vector<std::string> material_names;  // index = material id in the ledger
   std::vector<std::string> medium_names;    // index = medium id in the ledger
-  std::vector<irradiance_plane> detectors;
+  std::vector<irradiance_detector> detectors;
   std::vector<luminance_camera> cameras;
   double emitted_lm = 0.0;  // total source flux
   uint64_t seed = 0;
@@ -31,6 +31,7 @@ struct run_record {
   std::string method;             // "forward" or "sppm"
   trace_result result;            // photon tallies and ledger (for sppm: all its photons)
   std::optional<sppm_result> sppm;
+  std::vector<std::string> warnings;  // about the scene, found before the run
 };
 
 struct camera_stats {

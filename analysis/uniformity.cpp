@@ -31,7 +31,7 @@ int uniformity_metric_index(const std::string& name) {
   return -1;
 }
 
-cell_range roi_cells(const irradiance_plane& d, double x_min, double y_min, double x_max,
+cell_range roi_cells(const irradiance_detector& d, double x_min, double y_min, double x_max,
                      double y_max) {
   cell_range r{d.nx, d.ny, 0, 0};
   for (int ix = 0; ix < d.nx; ++ix)
@@ -190,6 +190,7 @@ nlohmann::json loss_breakdown_json(const photon_ledger& L, const std::vector<std
     if (L.absorbed_bulk[m]) add("bulk:" + media[m], L.absorbed_bulk[m]);
   if (L.absorbed_detector_back) add("detector_back", L.absorbed_detector_back);
   add("escaped", L.escaped);
+  add("returned", L.returned);
   add("terminated", L.terminated);
   return j;
 }

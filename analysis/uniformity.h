@@ -51,7 +51,7 @@ struct cell_range {
 inline cell_range full_grid(int nx, int ny) { return {0, 0, nx, ny}; }
 // Cells whose centres lie in [x_min, x_max] x [y_min, y_max] (mm, detector frame); the range
 // is empty when none does.
-cell_range roi_cells(const irradiance_plane& d, double x_min, double y_min, double x_max,
+cell_range roi_cells(const irradiance_detector& d, double x_min, double y_min, double x_max,
                      double y_max);
 
 // The 13 sample points as (ix, iy) cells of the range; the first 9 are the 9-point set.

@@ -38,12 +38,12 @@ int run_mesh(const mesh_options& o) {
     triangles += obj.mesh.triangles.size();
   }
   if (o.detectors)
-    for (const irradiance_plane& det : d.scn->detectors()) {
-      triangle_mesh m = make_rectangle(det.center, det.normal, det.up, det.width, det.height);
+    for (const irradiance_detector& det : d.scn->detectors()) {
+      triangle_mesh m = det.mesh();
       m.roles = {"detector"};
+      triangles += m.triangles.size();
       detector_meshes.push_back(std::move(m));
       parts.push_back({det.id, &detector_meshes.back()});
-      triangles += 2;
     }
 
   // Written under a temporary name (same extension, CGAL picks the format by it), then renamed.

@@ -17,6 +17,8 @@ add_library(lightguide_core
   shapes.cpp
   sppm.cpp
   visible_point_grid.cpp
+  checkpoint.cpp
+  entrance_port.cpp
   sources/collimated_disc.cpp
   sources/lambertian_area.cpp
   sources/point.cpp

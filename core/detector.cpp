@@ -1,14 +1,102 @@
 #include "core/detector.h"
 
+#include <algorithm>
 #include <cstdio>
+
+#include "core/shapes.h"
 
 namespace lg {
 
-std::string irradiance_plane::to_string() const {
+int irradiance_detector::facets() const {
+  // Facet edges on cell boundaries keep every facet inside one azimuthal cell.
+  return ny * std::max(1, (128 + ny - 1) / ny);
+}
+
+double irradiance_detector::cell_area_mm2() const {
+  if (shape == detector_shape::plane) return (width / nx) * (height / ny);
+  const int f = facets();
+  const double facet_width = 2.0 * radius * std::sin(pi / f);
+  return (width / nx) * facet_width * (f / ny);
+}
+
+vec3 irradiance_detector::surface_point(double x, double y) const {
+  if (shape == detector_shape::plane) return center + x * right_axis() + y * up_axis();
+  const int f = facets();
+  const double phi = y / radius;
+  const int j = std::clamp(int((phi + pi) / (2.0 * pi) * f), 0, f - 1);
+  const double mid = -pi + (j + 0.5) * 2.0 * pi / f;
+  // Radius of the flat facet (vertices on the circle) in the direction phi.
+  const double rho = radius * std::cos(pi / f) / std::cos(phi - mid);
+  return center + x * normal.normalized() +
+         rho * (std::cos(phi) * up_axis() + std::sin(phi) * side_axis());
+}
+
+vec3 irradiance_detector::front_normal(double, double y) const {
+  if (shape == detector_shape::plane) return normal.normalized();
+  const int f = facets();
+  const int j = std::clamp(int((y / radius + pi) / (2.0 * pi) * f), 0, f - 1);
+  const double mid = -pi + (j + 0.5) * 2.0 * pi / f;
+  return -(std::cos(mid) * up_axis() + std::sin(mid) * side_axis());
+}
+
+triangle_mesh irradiance_detector::mesh() const {
+  if (shape == detector_shape::plane) return make_rectangle(center, normal, up, width, height);
+  triangle_mesh m;
+  const int f = facets();
+  const vec3 a = normal.normalized(), u = up_axis(), s = side_axis();
+  for (int j = 0; j < f; ++j) {
+    const double phi = -pi + 2.0 * pi * j / f;
+    const vec3 r = radius * (std::cos(phi) * u + std::sin(phi) * s);
+    m.add_vertex(center - 0.5 * width * a + r);
+    m.add_vertex(center + 0.5 * width * a + r);
+  }
+  for (int j = 0; j < f; ++j) {
+    const size_t b0 = 2 * size_t(j), t0 = b0 + 1, b1 = 2 * size_t((j + 1) % f), t1 = b1 + 1;
+    // Wound so the geometric normal points at the axis (the front is inside).
+    m.add_triangle(b0, t1, b1);
+    m.add_triangle(b0, t0, t1);
+  }
+  return m;
+}
+
+std::string irradiance_detector::to_string() const {
   char b[256];
-  std::snprintf(b, sizeof b, "irradiance_plane[%s, %g x %g mm, %d x %d cells, %s]", id.c_str(),
-                width, height, nx, ny, absorbing ? "absorbing" : "virtual");
+  if (shape == detector_shape::cylinder)
+    std::snprintf(b, sizeof b, "cylinder_surface[%s, r %g x %g mm, %d x %d cells, %s]",
+                  id.c_str(), radius, width, nx, ny, absorbing ? "absorbing" : "virtual");
+  else
+    std::snprintf(b, sizeof b, "irradiance_plane[%s, %g x %g mm, %d x %d cells, %s]", id.c_str(),
+                  width, height, nx, ny, absorbing ? "absorbing" : "virtual");
   return b;
+}
+
+detector_locator::detector_locator(const irradiance_detector& d)
+    : center(d.center),
+      axis(d.normal.normalized()),
+      right(d.right_axis()),
+      up(d.up_axis()),
+      side(d.side_axis()),
+      half_w(0.5 * d.width),
+      half_h(0.5 * d.height),
+      inv_cell_w(d.nx / d.width),
+      inv_cell_h(d.ny / d.height),
+      cells_per_radian(d.ny / (2.0 * pi)),
+      nx(d.nx),
+      ny(d.ny),
+      cylinder(d.shape == detector_shape::cylinder),
+      absorbing(d.absorbing) {}
+
+int detector_locator::cell(const vec3& p) const {
+  const vec3 q = p - center;
+  int ix, iy;
+  if (cylinder) {
+    ix = int((q.dot(axis) + half_w) * inv_cell_w);
+    iy = int((std::atan2(q.dot(side), q.dot(up)) + pi) * cells_per_radian);
+  } else {
+    ix = int((q.dot(right) + half_w) * inv_cell_w);
+    iy = int((q.dot(up) + half_h) * inv_cell_h);
+  }
+  return std::clamp(iy, 0, ny - 1) * nx + std::clamp(ix, 0, nx - 1);
 }
 
 }  // namespace lg

@@ -1,32 +1,70 @@
-// Irradiance detectors: a rectangle divided into nx x ny cells that counts the photons arriving
-// at its front side (the side its normal points to). Absorbing detectors stop photons (and
-// absorb those arriving from the back); virtual ones count and let every photon pass.
+// Irradiance detectors: a surface divided into nx x ny cells that counts the photons arriving
+// at its front side. Absorbing detectors stop photons (and absorb those arriving from the
+// back); virtual ones count and let every photon pass.
+//
+// Shapes and their local frame (cells are reported in local coordinates x, y, in mm):
+//   plane     a width x height rectangle; front = the side `normal` points to; x along
+//             up x normal, y along up, origin at `center`.
+//   cylinder  the lateral surface of a cylinder of `radius` and length `width` around the
+//             axis `normal` through `center` (the axis midpoint); front = the inside, so it
+//             counts light leaving the region it encloses (a guide's emission). x along the
+//             axis; y = arc length radius * phi, phi in [-180, 180) deg measured from `up`
+//             (projected normal to the axis) towards axis x up; height = 2 pi radius.
+//             Tessellated into facets() flat facets whose edges lie on cell boundaries; cell
+//             areas are those of the facets (within 1e-4 of the smooth cylinder's).
 #pragma once
 
 #include <string>
 
 #include "core/math.h"
+#include "core/mesh.h"
 
 namespace lg {
 
-struct irradiance_plane {
+enum class detector_shape { plane, cylinder };
+
+struct irradiance_detector {
   std::string id;
+  detector_shape shape = detector_shape::plane;
   vec3 center = vec3::Zero();
-  vec3 normal = vec3::UnitZ();
+  vec3 normal = vec3::UnitZ();  // plane: front normal; cylinder: axis
   vec3 up = vec3::UnitY();
-  double width = 1.0, height = 1.0;  // mm
-  int nx = 1, ny = 1;
+  double width = 1.0, height = 1.0;  // mm; cylinder: length, circumference
+  double radius = 0.0;               // mm, cylinder only
+  int nx = 1, ny = 1;                // cylinder: axial x azimuthal cells
   bool absorbing = true;
 
-  // Local frame: x along "right" (up x normal), y along up, both through the centre.
+  // Plane: x along "right" (up x normal), y along up. Cylinder: the azimuth-zero direction
+  // (up) and the quarter-turn direction (axis x up).
   vec3 right_axis() const { return frame(normal.normalized(), up).s; }
   vec3 up_axis() const { return frame(normal.normalized(), up).t; }
-  double cell_area_mm2() const { return (width / nx) * (height / ny); }
+  vec3 side_axis() const { return normal.normalized().cross(up_axis()); }
+  int facets() const;  // cylinder tessellation: a multiple of ny, at least 128
+  double cell_area_mm2() const;
+  double area_mm2() const { return cell_area_mm2() * cell_count(); }
   int cell_count() const { return nx * ny; }
   // Cell centre in the detector's own frame (mm).
   double cell_x(int ix) const { return -0.5 * width + (ix + 0.5) * width / nx; }
   double cell_y(int iy) const { return -0.5 * height + (iy + 0.5) * height / ny; }
+  // The point of the (tessellated) surface at local (x, y), and its unit normal on the front.
+  vec3 surface_point(double x, double y) const;
+  vec3 front_normal(double x, double y) const;
+  // The surface as triangles with normals on the front side.
+  triangle_mesh mesh() const;
   std::string to_string() const;
+};
+
+// A detector's frame resolved once, so the photon loop finds a hit's cell without building
+// frames or calling virtual functions.
+struct detector_locator {
+  vec3 center, axis, right, up, side;
+  double half_w, half_h, inv_cell_w, inv_cell_h, cells_per_radian;
+  int nx, ny;
+  bool cylinder, absorbing;
+
+  explicit detector_locator(const irradiance_detector& d);
+  // Row-major cell index (row 0 at the -y edge) of a point on the detector.
+  int cell(const vec3& p) const;
 };
 
 }  // namespace lg

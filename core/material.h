@@ -48,6 +48,7 @@ class material {
   // A dielectric is a smooth interface between media; its ior and absorption describe the
   // medium inside the closed solid that uses it.
   virtual bool is_dielectric() const { return false; }
+  virtual bool absorbs_everything() const { return false; }  // a black absorber
   virtual double ior() const { return 1.0; }
   virtual double absorption_per_mm() const { return 0.0; }
   virtual std::string to_string() const = 0;

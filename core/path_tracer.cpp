@@ -20,8 +20,8 @@ class path_tracer {
     for (const auto& d : s.detectors()) {
       offsets_.push_back(points_);
       points_ += size_t(d.cell_count());
-      const vec3 n = d.normal.normalized();
-      detector_media_.push_back(s.media_at(scene::offset_origin(d.center, n, n)));
+      const vec3 n = d.front_normal(0.0, 0.0);
+      detector_media_.push_back(s.media_at(scene::offset_origin(d.surface_point(0.0, 0.0), n, n)));
     }
     detector_points_ = points_;
     for (const auto& c : s.cameras()) {
@@ -96,8 +96,8 @@ class path_tracer {
       const int cell = int(k - offsets_[d]);
       const double x = -0.5 * det.width + (cell % det.nx + rng.uniform()) * det.width / det.nx;
       const double y = -0.5 * det.height + (cell / det.nx + rng.uniform()) * det.height / det.ny;
-      const vec3 n = det.normal.normalized();
-      const vec3 p = det.center + x * det.right_axis() + y * det.up_axis();
+      const vec3 n = det.front_normal(x, y);
+      const vec3 p = det.surface_point(x, y);
       const double u1 = rng.uniform(), u2 = rng.uniform();
       const vec3 dir = frame(n).to_world(sample_cosine_hemisphere(u1, u2)).normalized();
       // E = light sampled directly (the detector as a diffuse vertex with f = 1) plus

@@ -29,6 +29,7 @@ void photon_ledger::merge(const photon_ledger& o) {
   emitted += o.emitted;
   detected += o.detected;
   escaped += o.escaped;
+  returned += o.returned;
   terminated += o.terminated;
   absorbed_detector_back += o.absorbed_detector_back;
   for (size_t i = 0; i < absorbed_surface.size(); ++i) absorbed_surface[i] += o.absorbed_surface[i];
@@ -76,7 +77,7 @@ trace_result trace_photons(const scene& s, const trace_settings& st) {
             return;
           }
           const uint64_t end = std::min(st.photons, (c + 1) * chunk);
-          for (uint64_t i = c * chunk; i < end; ++i)
+          for (uint64_t i = st.first_photon + c * chunk; i < st.first_photon + end; ++i)
             tr.trace(i, int(i % uint64_t(st.batches)), t, [](const ray_hit&, const vec3&) {});
           done += end - c * chunk;
         }
@@ -111,6 +112,37 @@ trace_result trace_photons(const scene& s, const trace_settings& st) {
   res.segments = total.segments;
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
+}
+
+trace_result empty_trace_result(const scene& s, int batches) {
+  trace_settings st;
+  st.batches = batches;
+  const tallies t = tracer(s, st).make_tallies();
+  trace_result r;
+  r.batches = batches;
+  r.batch_photons = t.batch_photons;
+  r.ledger = t.ledger;
+  r.detectors = t.detectors;
+  r.photon_flux_lm = s.total_flux_lm();
+  return r;
+}
+
+void merge_results(trace_result& into, const trace_result& more, double total_flux_lm) {
+  if (into.batch_photons.empty()) {
+    into = more;
+    return;
+  }
+  into.ledger.merge(more.ledger);
+  for (size_t b = 0; b < into.batch_photons.size(); ++b) into.batch_photons[b] += more.batch_photons[b];
+  for (size_t d = 0; d < into.detectors.size(); ++d)
+    for (size_t k = 0; k < into.detectors[d].counts.size(); ++k)
+      into.detectors[d].counts[k] += more.detectors[d].counts[k];
+  into.segments += more.segments;
+  into.seconds += more.seconds;
+  into.photons_requested += more.photons_requested;
+  into.complete = into.complete && more.complete;
+  // The same expression as trace_photons, so a run traced in pieces is bit-identical.
+  into.photon_flux_lm = total_flux_lm / double(std::max<uint64_t>(1, into.ledger.emitted));
 }
 
 }  // namespace lg

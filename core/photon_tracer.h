@@ -15,6 +15,7 @@ namespace lg {
 
 struct trace_settings {
   uint64_t photons = 1'000'000;
+  uint64_t first_photon = 0;  // traces photons [first_photon, first_photon + photons)
   uint64_t seed = 1;
   int threads = 0;           // 0 = all cores
   int max_bounces = 10'000;  // surface interactions before a photon is terminated
@@ -24,17 +25,19 @@ struct trace_settings {
   std::function<void(uint64_t done, uint64_t total)> progress;
 };
 
-// Where every photon ended. emitted = detected + absorbed + escaped + terminated exactly.
+// Where every photon ended. emitted = detected + absorbed + escaped + returned + terminated
+// exactly.
 struct photon_ledger {
   uint64_t emitted = 0;
   uint64_t detected = 0;    // stopped by an absorbing detector's front side
   uint64_t escaped = 0;     // left the scene
+  uint64_t returned = 0;    // left the scene back out through an entrance port
   uint64_t terminated = 0;  // bounce cap
   std::vector<uint64_t> absorbed_surface;  // per material
   std::vector<uint64_t> absorbed_bulk;     // per medium
   uint64_t absorbed_detector_back = 0;     // reached an absorbing detector from behind
   uint64_t absorbed() const;
-  bool closes() const { return emitted == detected + absorbed() + escaped + terminated; }
+  bool closes() const { return emitted == detected + absorbed() + escaped + returned + terminated; }
   void merge(const photon_ledger& o);
 };
 
@@ -59,5 +62,12 @@ struct trace_result {
 };
 
 trace_result trace_photons(const scene& s, const trace_settings& settings);
+
+// A result of no photons with the tallies shaped for scene s.
+trace_result empty_trace_result(const scene& s, int batches);
+
+// Adds the photons of `more` (a later photon range of the same run) to `into`. The counts are
+// integers, so tracing a run in pieces gives exactly the tallies of tracing it at once.
+void merge_results(trace_result& into, const trace_result& more, double total_flux_lm);
 
 }  // namespace lg

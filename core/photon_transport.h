@@ -27,20 +27,10 @@ struct tallies {
   }
 };
 
-// Detector frames resolved once, so the hot loop does no frame construction.
-struct detector_frame {
-  vec3 center, right, up;
-  double half_w, half_h, inv_cell_w, inv_cell_h;
-  int nx, ny;
-  bool absorbing;
-};
-
 class tracer {
  public:
   tracer(const scene& s, const trace_settings& st) : s_(s), st_(st) {
-    for (const auto& d : s.detectors())
-      frames_.push_back({d.center, d.right_axis(), d.up_axis(), 0.5 * d.width, 0.5 * d.height,
-                         d.nx / d.width, d.ny / d.height, d.nx, d.ny, d.absorbing});
+    for (const auto& d : s.detectors()) frames_.emplace_back(d);
     double acc = 0.0;
     for (const auto& src : s.sources()) cumulative_.push_back(acc += src->flux_lm());
   }
@@ -90,6 +80,11 @@ class tracer {
         }
       }
       if (!hit) {
+        for (const entrance_port& port : s_.entrances())
+          if (port.crossed_outward(o, d)) {
+            ++t.ledger.returned;
+            return;
+          }
         ++t.ledger.escaped;
         return;
       }
@@ -99,9 +94,12 @@ class tracer {
       on_hit(h, d);
 
       if (sf.detector >= 0) {
-        const detector_frame& df = frames_[sf.detector];
+        const detector_locator& df = frames_[sf.detector];
         const bool front = cos_d < 0.0;
-        if (front) tally(df, t.detectors[sf.detector], batch, h.p);
+        if (front) {
+          detector_counts& dc = t.detectors[sf.detector];
+          ++dc.counts[size_t(batch) * dc.cells + size_t(df.cell(h.p))];
+        }
         if (df.absorbing) {
           if (front)
             ++t.ledger.detected;
@@ -133,16 +131,9 @@ class tracer {
   }
 
  private:
-  static void tally(const detector_frame& df, detector_counts& dc, int batch, const vec3& p) {
-    const vec3 q = p - df.center;
-    const int ix = std::clamp(int((q.dot(df.right) + df.half_w) * df.inv_cell_w), 0, df.nx - 1);
-    const int iy = std::clamp(int((q.dot(df.up) + df.half_h) * df.inv_cell_h), 0, df.ny - 1);
-    ++dc.counts[size_t(batch) * dc.cells + size_t(iy) * df.nx + ix];
-  }
-
   const scene& s_;
   const trace_settings& st_;
-  std::vector<detector_frame> frames_;
+  std::vector<detector_locator> frames_;
   std::vector<double> cumulative_;
 };
 

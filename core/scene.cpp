@@ -96,11 +96,11 @@ int scene::add_object(scene_object o) {
   return index;
 }
 
-int scene::add_detector(irradiance_plane d) {
+int scene::add_detector(irradiance_detector d) {
   const int index = int(detectors_.size());
   surfaces_.push_back({-1, -1, -1, index, d.id});
-  const triangle_mesh rect = make_rectangle(d.center, d.normal, d.up, d.width, d.height);
-  attach(rect, std::vector<int32_t>(rect.triangles.size(), int32_t(surfaces_.size() - 1)));
+  const triangle_mesh m = d.mesh();
+  attach(m, std::vector<int32_t>(m.triangles.size(), int32_t(surfaces_.size() - 1)));
   detectors_.push_back(std::move(d));
   return index;
 }
@@ -228,9 +228,8 @@ void scene::commit() {
     object_area_ += surface_area(o.mesh);
   }
   for (const auto& d : detectors_) {
-    const vec3 x = 0.5 * d.width * d.right_axis(), y = 0.5 * d.height * d.up_axis();
-    for (const vec3& c : {vec3(d.center - x - y), vec3(d.center + x + y)}) bounds_.extend(c);
-    object_area_ += d.width * d.height;
+    for (const vec3& p : d.mesh().positions) bounds_.extend(p);
+    object_area_ += d.area_mm2();
   }
   for (const auto& src : sources_) bounds_.extend(src->reference_point());
   // Solids whose (slightly grown) boxes meet may share faces: only then look for coincident hits.

@@ -12,6 +12,7 @@
 
 #include "core/camera.h"
 #include "core/detector.h"
+#include "core/entrance_port.h"
 #include "core/material.h"
 #include "core/mesh.h"
 #include "core/source.h"
@@ -86,7 +87,9 @@ class scene {
   // Objects whose medium is set must be closed; the scene orients them outward. Throws
   // std::invalid_argument naming the object and face when the mesh is unusable.
   int add_object(scene_object o);
-  int add_detector(irradiance_plane d);
+  int add_detector(irradiance_detector d);
+  // Photons leaving the scene out through a port are booked as returned, not escaped.
+  void add_entrance(entrance_port p) { entrances_.push_back(std::move(p)); }
   void add_source(std::unique_ptr<source> s);
   // Lambertian emission of flux_lm from an object's faces (role -1: all roles), on the side
   // the faces' normals point to (front) or the other. Returns the source index.
@@ -117,7 +120,8 @@ class scene {
   const std::vector<scene_object>& objects() const { return objects_; }
   const std::vector<surface>& surfaces() const { return surfaces_; }
   const std::vector<medium>& media() const { return media_; }
-  const std::vector<irradiance_plane>& detectors() const { return detectors_; }
+  const std::vector<irradiance_detector>& detectors() const { return detectors_; }
+  const std::vector<entrance_port>& entrances() const { return entrances_; }
   const std::vector<std::unique_ptr<source>>& sources() const { return sources_; }
   const std::vector<luminance_camera>& cameras() const { return cameras_; }
   // Axis-aligned bounds of all geometry (mm) and the total area of object surfaces (mm^2).
@@ -164,7 +168,8 @@ class scene {
   std::vector<scene_object> objects_;
   std::vector<surface> surfaces_;
   std::vector<medium> media_;
-  std::vector<irradiance_plane> detectors_;
+  std::vector<irradiance_detector> detectors_;
+  std::vector<entrance_port> entrances_;
   std::vector<std::unique_ptr<source>> sources_;
   std::vector<media_stack> source_media_;
   std::vector<luminance_camera> cameras_;

@@ -141,9 +141,13 @@ class sppm_solver {
     visible_point_grid grid;
 
     sppm_result res;
-    int pass = 0;
+    tallies base = tr.make_tallies();  // photons of the passes before a resume
+    int pass = st_.resume ? restore(*st_.resume, base) : 0;
     for (; pass < st_.passes; ++pass) {
-      if (st_.cancel && st_.cancel->load()) break;
+      if (st_.cancel && st_.cancel->load()) {
+        if (st_.checkpoint) st_.checkpoint(snapshot(pass, base, local));
+        break;
+      }
       arena.execute([&] {
         // Eye and detector paths: one visible point per cell and pixel.
         tbb::parallel_for(tbb::blocked_range<size_t>(0, points_, 256), [&](const auto& range) {
@@ -184,6 +188,9 @@ class sppm_solver {
       });
       update_statistics(vps, direct, counts);
       if (st_.progress) st_.progress(pass + 1, st_.passes);
+      if (st_.checkpoint && st_.checkpoint_every > 0 && (pass + 1) % st_.checkpoint_every == 0 &&
+          pass + 1 < st_.passes)
+        st_.checkpoint(snapshot(pass + 1, base, local));
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (st_.time_limit_s > 0.0 && elapsed >= st_.time_limit_s) {
@@ -194,7 +201,7 @@ class sppm_solver {
     res.passes_done = pass;
     // A time limit is a requested end; only an interruption leaves the run incomplete.
     res.complete = pass == st_.passes || (st_.time_limit_s > 0.0 && !(st_.cancel && st_.cancel->load()));
-    finish(res, local, tr);
+    finish(res, local, base);
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return res;
   }
@@ -222,14 +229,16 @@ class sppm_solver {
       const double y = -0.5 * det.height + (iy + (j / sub + rng.uniform()) / sub) * ch;
       const double r2 = stats_[k].r2, r = std::sqrt(r2);
       e.vp.kind = vp_kind::detector;
-      e.vp.p = det.center + x * det.right_axis() + y * det.up_axis();
-      e.vp.n = det.normal.normalized();
+      e.vp.p = det.surface_point(x, y);
+      e.vp.n = det.front_normal(x, y);
       e.vp.weight = 1.0;
       e.vp.r2 = r2;
       e.vp.surface = detector_surface_[d];
-      // Photons only land on the detector: normalise by the part of the disc that lies on it.
-      e.vp.norm_m2 = 1e-6 * disc_rect_overlap(x, y, r, -0.5 * det.width, 0.5 * det.width,
-                                              -0.5 * det.height, 0.5 * det.height);
+      // Photons only land on the detector: normalise by the part of the disc that lies on it
+      // (a cylinder has no edge around its circumference).
+      const double y_edge = det.shape == detector_shape::cylinder ? HUGE_VAL : 0.5 * det.height;
+      e.vp.norm_m2 =
+          1e-6 * disc_rect_overlap(x, y, r, -0.5 * det.width, 0.5 * det.width, -y_edge, y_edge);
       return e;
     }
     for (size_t c = 0; c < camera_offset_.size(); ++c) {
@@ -365,7 +374,64 @@ class sppm_solver {
     return d;
   }
 
-  void finish(sppm_result& res, tbb::enumerable_thread_specific<tallies>& local, const tracer& tr) {
+  // Every statistic in a fixed order: visible points, detector cells, detector fluxes.
+  std::vector<point_stats*> all_stats() {
+    std::vector<point_stats*> v;
+    for (auto* group : {&stats_, &cell_stats_, &flux_stats_})
+      for (point_stats& ps : *group) v.push_back(&ps);
+    return v;
+  }
+
+  static trace_result to_result(const tallies& t) {
+    trace_result r;
+    r.batches = int(t.batch_photons.size());
+    r.batch_photons = t.batch_photons;
+    r.ledger = t.ledger;
+    r.detectors = t.detectors;
+    r.segments = t.segments;
+    return r;
+  }
+
+  sppm_state snapshot(int passes_done, const tallies& base,
+                      tbb::enumerable_thread_specific<tallies>& local) {
+    sppm_state s;
+    s.passes_done = passes_done;
+    for (const point_stats* ps : all_stats())
+      s.statistics.insert(s.statistics.end(), {ps->r2, ps->n, ps->cone_r2, ps->cone_omc,
+                                               ps->cone_n, ps->sum, ps->sum2});
+    tallies total = base;
+    for (const tallies& t : local) total.merge(t);
+    s.photons = to_result(total);
+    return s;
+  }
+
+  // Loads a snapshot; returns the pass to continue from.
+  int restore(const sppm_state& s, tallies& base) {
+    std::vector<point_stats*> v = all_stats();
+    if (s.statistics.size() != 7 * v.size())
+      throw std::invalid_argument("checkpoint does not fit this scene and solver: " +
+                                  std::to_string(s.statistics.size() / 7) + " statistics, expected " +
+                                  std::to_string(v.size()));
+    if (s.passes_done < 0 || s.passes_done > st_.passes)
+      throw std::invalid_argument("checkpoint has " + std::to_string(s.passes_done) +
+                                  " passes, the run " + std::to_string(st_.passes));
+    const double* x = s.statistics.data();
+    for (point_stats* ps : v) {
+      *ps = {x[0], x[1], x[2], x[3], x[4], x[5], x[6]};
+      x += 7;
+    }
+    if (s.photons.detectors.size() != base.detectors.size() ||
+        s.photons.batch_photons.size() != base.batch_photons.size())
+      throw std::invalid_argument("checkpoint tallies do not fit this scene");
+    base.ledger = s.photons.ledger;
+    base.detectors = s.photons.detectors;
+    base.batch_photons = s.photons.batch_photons;
+    base.segments = s.photons.segments;
+    return s.passes_done;
+  }
+
+  void finish(sppm_result& res, tbb::enumerable_thread_specific<tallies>& local,
+              const tallies& base) {
     const int P = std::max(1, res.passes_done);
     const auto mean_err = [P](const point_stats& ps, double& mean, double& err) {
       mean = ps.sum / P;
@@ -397,7 +463,7 @@ class sppm_solver {
         mean_err(stats_[camera_offset_[c] + k], img.value[k], img.stderr_[k]);
       res.cameras.push_back(std::move(img));
     }
-    tallies total = tr.make_tallies();
+    tallies total = base;
     for (const tallies& t : local) total.merge(t);
     trace_result& pr = res.photons;
     pr.photon_flux_lm = s_.total_flux_lm() / double(std::max<uint64_t>(1, total.ledger.emitted));

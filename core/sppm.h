@@ -13,6 +13,15 @@
 
 namespace lg {
 
+// The solver's state after whole passes, for checkpoints (cli/checkpoint_file.cpp writes it):
+// the progressive statistics of every visible point, detector cell and detector flux
+// (7 doubles each) and the photon tallies so far.
+struct sppm_state {
+  int passes_done = 0;
+  std::vector<double> statistics;
+  trace_result photons;
+};
+
 // Defaults in one place; the spec reader (lightguide/design.cpp) documents the keys.
 struct sppm_settings {
   int passes = 32;
@@ -30,6 +39,10 @@ struct sppm_settings {
   int batches = 16;                  // for the histogram cross-check
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(int pass_done, int passes)> progress;  // called after each pass
+  // Called with the state every checkpoint_every passes (0: never) and when cancelled.
+  int checkpoint_every = 0;
+  std::function<void(const sppm_state&)> checkpoint;
+  const sppm_state* resume = nullptr;  // continue from this state (same scene and settings)
 };
 
 // A grid of estimates with standard errors from the spread of the per-pass estimates.

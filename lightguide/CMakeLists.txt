@@ -7,6 +7,7 @@ add_library(lightguide_spec
   generators/prism_film_pipe.cpp
   mesh_cgal.cpp
   mesh_io.cpp
+  scene_checks.cpp
   spec_detectors.cpp
   spec_geometry.cpp
   spec_materials.cpp

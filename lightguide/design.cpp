@@ -1,3 +1,4 @@
+#include "lightguide/scene_checks.h"
 #include "lightguide/design.h"
 
 #include <cmath>
@@ -131,6 +132,7 @@ design load_design_from_text(const std::string& text, const std::string& file,
   report_unknown_keys(*ctx);
   d.scn->commit();
   d.resolved = ctx->resolved;
+  d.warnings = scene_warnings(*d.scn);
   return d;
 }
 

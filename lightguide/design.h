@@ -63,6 +63,7 @@ struct design {
   solver_settings solver;
   json resolved;  // the spec as used, defaults filled in
   std::vector<variant> variants;  // "base" first, then variants and sweep points
+  std::vector<std::string> warnings;  // lightguide/scene_checks.h: runs, but probably wrong
 };
 
 // Throws spec_error ("FILE: /pointer: message") on any problem, including unreadable files.

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/entrance_port.h"
 #include "core/mesh.h"
 #include "lightguide/spec_node.h"
 
@@ -51,6 +52,7 @@ struct generated_geometry {
   }
   bool plain = false;
   std::vector<generated_part> parts;
+  std::vector<entrance_port> entrances;  // where light enters (ledger: "returned" through it)
   json derived =
       json::object();  // computed facts (exit frame, hole list, ...) for the resolved spec
 };
@@ -76,6 +78,9 @@ struct guide_frame {
   }
   static guide_frame from(const vec3& origin, const vec3& axis,
                           const vec3& up);  // throws if parallel
+  // The guide's entrance aperture at its origin: a disc of radius r, or a w x h rectangle.
+  entrance_port round_port(double r) const { return {"", origin, z, y, r, r, true}; }
+  entrance_port rect_port(double w, double h) const { return {"", origin, z, y, 0.5 * w, 0.5 * h, false}; }
 };
 
 // ---- hollow_mirror_tube (generators/hollow_mirror_tube.cpp) ------------------------------------

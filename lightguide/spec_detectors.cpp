@@ -9,6 +9,12 @@
 //     uniformity_targets ({metric: number >= 0}, none): pass thresholds for min_over_max,
 //     min_over_mean, nine_point, thirteen_point (value >= target) and cv (value <= target);
 //     see analysis/uniformity.h.
+//   cylinder_surface: id (string); base (vec3, mm): centre of the start circle; axis (vec3);
+//     length (mm, > 0); radius (mm, > 0); up (vec3, [0,1,0], not parallel to axis): where
+//     azimuth 0 lies; cells ([n_axial, n_azimuthal], [1, 4096] each); absorbing (bool, true);
+//     uniformity_roi_mm / uniformity_targets as above. Counts the light leaving the cylinder's
+//     inside (a guide's emission); cells are reported with x = distance along the axis from
+//     the middle and y = arc length from azimuth 0 (towards axis x up), see core/detector.h.
 //   luminance_camera: id (string); position (vec3, mm); look_at (vec3, mm); up (vec3,
 //     [0,1,0]); fov_deg (deg, 40, (0, 170)): full vertical field of view; pixels ([w, h],
 //     [1, 4096] each). A pinhole camera estimating luminance (cd/m^2) per pixel; needs the
@@ -41,7 +47,7 @@ void read_camera(const spec_node& entry, build_state& st) {
 constexpr const char* uniformity_metrics[] = {"min_over_max", "min_over_mean", "cv", "nine_point",
                                               "thirteen_point"};
 
-void read_uniformity_keys(const spec_node& entry, const irradiance_plane& d) {
+void read_uniformity_keys(const spec_node& entry, const irradiance_detector& d) {
   if (entry.has("uniformity_targets")) {
     const spec_node t = entry.child("uniformity_targets");
     t.require_object();
@@ -81,18 +87,30 @@ void read_detector_entry(const spec_node& entry, build_state& st) {
   entry.require_object();
   const std::string type = entry.string("type");
   if (type == "luminance_camera") return read_camera(entry, st);
-  if (type != "irradiance_plane")
+  if (type != "irradiance_plane" && type != "cylinder_surface")
     entry.fail_key("type", "unknown detector type '" + type +
-                               "' (valid: irradiance_plane, luminance_camera)");
-  irradiance_plane d;
+                               "' (valid: irradiance_plane, cylinder_surface, luminance_camera)");
+  irradiance_detector d;
   d.id = read_unique_id(entry, st);
-  d.center = entry.vector3("center");
-  d.normal = entry.direction("normal");
-  d.up = entry.direction("up", vec3::UnitY());
-  if (std::abs(d.up.dot(d.normal)) > 1.0 - 1e-9) entry.fail_key("up", "must not be parallel to normal");
-  const auto size = entry.pair_positive("size");
-  d.width = size[0];
-  d.height = size[1];
+  if (type == "cylinder_surface") {
+    d.shape = detector_shape::cylinder;
+    const vec3 base = entry.vector3("base");
+    d.normal = entry.direction("axis");
+    d.up = entry.direction("up", vec3::UnitY());
+    if (std::abs(d.up.dot(d.normal)) > 1.0 - 1e-9) entry.fail_key("up", "must not be parallel to axis");
+    d.width = entry.number_in("length", std::nullopt, 0.0, HUGE_VAL, true);
+    d.radius = entry.number_in("radius", std::nullopt, 0.0, HUGE_VAL, true);
+    d.height = 2.0 * pi * d.radius;
+    d.center = base + 0.5 * d.width * d.normal;
+  } else {
+    d.center = entry.vector3("center");
+    d.normal = entry.direction("normal");
+    d.up = entry.direction("up", vec3::UnitY());
+    if (std::abs(d.up.dot(d.normal)) > 1.0 - 1e-9) entry.fail_key("up", "must not be parallel to normal");
+    const auto size = entry.pair_positive("size");
+    d.width = size[0];
+    d.height = size[1];
+  }
   const auto cells = entry.int_pair_in("cells", 1, 4096);
   d.nx = int(cells[0]);
   d.ny = int(cells[1]);

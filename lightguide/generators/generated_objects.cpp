@@ -138,6 +138,15 @@ void add_generated_geometry(const spec_node& entry, const std::string& id, const
       entry.fail(e.what());
     }
   }
+  for (entrance_port p : g.entrances) {
+    p.name = id;
+    derived["entrance"] = {{"center", json_vec3(p.center)},
+                           {"inward", json_vec3(p.inward)},
+                           {p.round ? "radius_mm" : "size_mm",
+                            p.round ? json(p.half_width)
+                                    : json::array({2 * p.half_width, 2 * p.half_height})}};
+    st.scn.add_entrance(std::move(p));
+  }
   entry.record("derived", derived);
 }
 

@@ -233,6 +233,7 @@ generated_geometry create_hollow_mirror_tube(const spec_node& n) {
   wall.role_defaults = {{"entrance_cap", source(s.entrance_cap)}, {"exit_cap", source(s.exit_cap)}};
   g.parts.push_back(std::move(wall));
   const guide_frame in = guide_frame::from(s.origin, s.axis, s.up), out = tube_exit_frame(s);
+  g.entrances.push_back(s.rectangular ? in.rect_port(s.width, s.height) : in.round_port(s.radius));
   g.derived = {{"entrance_center", json_vec3(in.origin)},
                {"entrance_axis", json_vec3(in.z)},
                {"exit_center", json_vec3(out.origin)},

@@ -354,6 +354,8 @@ generated_geometry create_perforated_solid_guide(const spec_node& n) {
     if (!s.through) j["depth"] = h.depth;
     holes.push_back(j);
   }
+  const guide_frame f = guide_frame::from(s.origin, s.axis, s.up);
+  g.entrances.push_back(s.rod ? f.round_port(s.radius) : f.rect_port(s.width, s.thickness));
   g.derived = {{"hole_count", s.holes.size()}, {"holes", holes}};
   return g;
 }

@@ -252,6 +252,7 @@ generated_geometry create_prism_film_pipe(const spec_node& n) {
   generated_geometry g;
   g.parts = make_prism_pipe(s);
   const guide_frame f = guide_frame::from(s.origin, s.axis, s.up);
+  g.entrances.push_back(f.round_port(s.apex_radius()));  // the open core and the film's face
   g.derived = {{"prisms", s.prism_count()},
                {"valley_radius_mm", s.valley_radius()},
                {"apex_radius_mm", s.apex_radius()},

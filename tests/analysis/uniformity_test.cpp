@@ -50,7 +50,7 @@ TEST(uniformity_metrics, point_sets_on_six_by_six) {
 }
 
 TEST(uniformity_metrics, region_of_interest) {
-  irradiance_plane d;
+  irradiance_detector d;
   d.width = 100;
   d.height = 50;
   d.nx = 10;

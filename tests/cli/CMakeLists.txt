@@ -1,5 +1,5 @@
 include(GoogleTest)
-add_executable(cli_tests cli_run.cpp cli_test.cpp mesh_command_test.cpp uniformity_cli_test.cpp)
+add_executable(cli_tests cli_run.cpp cli_test.cpp mesh_command_test.cpp uniformity_cli_test.cpp resume_test.cpp warnings_test.cpp)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE

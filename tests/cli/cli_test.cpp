@@ -61,7 +61,8 @@ TEST_P(example_run, runs_with_closed_ledger_and_complete_outputs) {
   EXPECT_TRUE(L["closes"].get<bool>());
   const double emitted = L["emitted_lm"];
   const double sum = L["detected_lm"].get<double>() + L["absorbed_lm"].get<double>() +
-                     L["escaped_lm"].get<double>() + L["terminated_lm"].get<double>();
+                     L["escaped_lm"].get<double>() + L["returned_lm"].get<double>() +
+                     L["terminated_lm"].get<double>();
   EXPECT_NEAR(sum, emitted, 1e-9 * emitted);
   ASSERT_FALSE(s["detectors"].empty() && s["cameras"].empty());
   for (const auto& [id, c] : s["cameras"].items()) {

@@ -8,6 +8,8 @@ add_executable(core_tests
   mesh_test.cpp
   media_test.cpp
   transport_test.cpp
+  cylinder_detector_test.cpp
+  entrance_port_test.cpp
   determinism_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lightguide_core GTest::gtest_main)

@@ -23,7 +23,7 @@ void build(scene& s) {
   box.face_role.resize(10);
   s.add_object({"room", box, {white, dusty}, -1});
   s.add_object({"block", make_box(vec3(5.0, -3.0, 0.0), vec3(20.0, 10.0, 15.0)), {glass}, glass});
-  irradiance_plane d;
+  irradiance_detector d;
   d.id = "sensor";
   d.center = vec3(0.0, 0.0, -25.0);
   d.width = d.height = 40.0;

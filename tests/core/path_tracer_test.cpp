@@ -81,7 +81,7 @@ TEST(path_tracer, irradiance_under_a_point_source) {
   // E = I h / (h^2 + rho^2)^(3/2) at cell centres; cells are small so the cell average is the
   // centre value to well below the error.
   scene s;
-  irradiance_plane d;
+  irradiance_detector d;
   d.id = "floor";
   d.width = d.height = 20.0;
   d.nx = d.ny = 2;

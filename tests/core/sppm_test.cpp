@@ -337,7 +337,7 @@ TEST(sppm, cone_kernel_rmse_falls_as_passes_to_minus_one_quarter) {
 
 TEST(sppm, detector_irradiance_agrees_with_histogram) {
   scene s;
-  irradiance_plane d;
+  irradiance_detector d;
   d.id = "floor";
   d.width = d.height = 400.0;
   d.nx = d.ny = 8;

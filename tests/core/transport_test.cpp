@@ -65,7 +65,7 @@ double rect_solid_angle(double h, double x1, double x2, double y1, double y2) {
 }
 
 // Fraction of an isotropic point source's photons reaching each cell of a plane detector.
-std::vector<double> cell_fractions(const irradiance_plane& d, const vec3& src) {
+std::vector<double> cell_fractions(const irradiance_detector& d, const vec3& src) {
   // Detector frame: normal +/-z, right +x, up +y (checked by the caller's setup).
   const double h = std::abs(src.z() - d.center.z());
   std::vector<double> p(d.cell_count());
@@ -100,7 +100,7 @@ TEST(point_source, irradiance_on_absorbing_plane_follows_inverse_square_cosine_l
   const double flux = 100.0;
   const vec3 src(3.0, -2.0, 20.0);  // off-centre, so a transposed or mirrored grid fails
   scene s;
-  irradiance_plane floor;
+  irradiance_detector floor;
   floor.id = "floor";
   floor.center = vec3::Zero();
   floor.normal = vec3::UnitZ();
@@ -110,14 +110,14 @@ TEST(point_source, irradiance_on_absorbing_plane_follows_inverse_square_cosine_l
   floor.nx = 24;
   floor.ny = 16;
   // A virtual plane halfway, which must count and pass photons through.
-  irradiance_plane mid = floor;
+  irradiance_detector mid = floor;
   mid.id = "mid";
   mid.center = vec3(0.0, 0.0, 10.0);
   mid.width = mid.height = 40.0;
   mid.nx = mid.ny = 4;
   mid.absorbing = false;
   // An absorbing lid above the source facing away from it: light reaches its back only.
-  irradiance_plane lid = floor;
+  irradiance_detector lid = floor;
   lid.id = "lid";
   lid.center = vec3(0.0, 0.0, 40.0);
   lid.width = lid.height = 40.0;
@@ -195,12 +195,12 @@ TEST(dielectric_slab, transmits_one_minus_r_over_one_plus_r_at_normal_incidence)
   scene s;
   const int mat = s.add_material("pmma", make_dielectric(pmma, 0.0));
   s.add_object({"slab", make_box(vec3::Zero(), vec3(50.0, 50.0, 5.0)), {mat}, mat});
-  irradiance_plane behind;
+  irradiance_detector behind;
   behind.id = "behind";
   behind.center = vec3(0.0, 0.0, 20.0);
   behind.normal = -vec3::UnitZ();  // faces the slab
   behind.width = behind.height = 100.0;
-  irradiance_plane front = behind;
+  irradiance_detector front = behind;
   front.id = "front";
   front.center = vec3(0.0, 0.0, -20.0);
   front.normal = vec3::UnitZ();
@@ -259,12 +259,12 @@ TEST_P(tir_rod, all_light_reaches_the_end_detectors) {
       c.cylinder ? make_cylinder(vec3(0.0, 0.0, -0.5 * length), vec3::UnitZ(), 1.0, length, 64)
                  : make_box(vec3::Zero(), vec3(2.0, 2.0, length));
   s.add_object({"rod", mesh, std::vector<int>(mesh.roles.size(), mat), mat});
-  irradiance_plane far_end;
+  irradiance_detector far_end;
   far_end.id = "far";
   far_end.center = vec3(0.0, 0.0, 0.5 * length + 1.0);
   far_end.normal = -vec3::UnitZ();
   far_end.width = far_end.height = 30.0;
-  irradiance_plane near_end = far_end;
+  irradiance_detector near_end = far_end;
   near_end.id = "near";
   near_end.center = -far_end.center;
   near_end.normal = vec3::UnitZ();
@@ -324,7 +324,7 @@ TEST_P(mirror_bounces, transmission_is_r_to_the_n) {
   plates.append(make_rectangle(vec3(gap, 0.0, 0.5 * (length - 5.0)), -vec3::UnitX(), vec3::UnitZ(),
                                20.0, length + 5.0));
   s.add_object({"plates", plates, {mirror}, -1});
-  irradiance_plane exit;
+  irradiance_detector exit;
   exit.id = "exit";
   exit.center = vec3(0.5 * gap, 0.0, length + 1.0);
   exit.normal = -vec3::UnitZ();
@@ -364,7 +364,7 @@ TEST_P(bulk_absorption, rod_transmits_exp_minus_a_l) {
   const int mat = s.add_material("absorbing_pmma", make_dielectric(pmma, a));
   s.add_object({"rod", make_box(vec3(0.0, 0.0, 300.0), vec3(2.0, 2.0, 600.0)), {mat}, mat});
   // The detector spans the whole rod cross-section inside the rod, 500 mm from the source.
-  irradiance_plane d;
+  irradiance_detector d;
   d.id = "inside";
   d.center = vec3(0.0, 0.0, 50.0 + path_z);
   d.normal = -vec3::UnitZ();

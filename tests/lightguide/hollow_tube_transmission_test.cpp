@@ -152,7 +152,7 @@ pipe_run run_circular(double p, double R, double theta, uint64_t photons, uint64
     s.add_source(make_collimated_disc(1.0, -back * d, d, rs, 0.0));
   }
   s.add_object({"tube", std::move(tube), {wall}, -1});
-  irradiance_plane exit;
+  irradiance_detector exit;
   exit.id = "exit";
   exit.center = vec3(0, 0, L + 1e-3);
   exit.normal = -vec3::UnitZ();
@@ -415,5 +415,33 @@ TEST(hollow_tube_transmission, closed_ideal_mirror_tube_with_bends_delivers_ever
   }
 }
 
+// ---- Light returned out of the entrance ----------------------------------------------------------
+
+// An axial beam into a straight tube with a mirror exit cap of reflectance R: the cap sends R
+// of it straight back out of the open entrance ("returned", not "escaped"); 1 - R is absorbed.
+TEST(hollow_tube_transmission, mirror_exit_cap_returns_r_out_of_the_entrance) {
+  const double R = 0.9;
+  const uint64_t photons = 100000;
+  const std::string text = R"({"name": "returning tube",
+      "materials": {"cap": {"type": "mirror", "reflectance": 0.9}},
+      "geometry": [{"id": "pipe", "type": "hollow_mirror_tube", "material": "cap", "radius": 20,
+                    "length": 200, "end_caps": {"entrance": "open", "exit": "mirror"}}],
+      "sources": [{"type": "collimated_disc", "flux_lm": 1, "center": [0, 0, 1],
+                   "direction": [0, 0, 1], "radius": 10}],
+      "solver": {"method": "forward", "photons": 100000, "seed": )" +
+                           std::to_string(test::test_seed() >> 1) + "}}";
+  const design d = load_design_from_text(text, "returning.json", ".");
+  ASSERT_EQ(d.scn->entrances().size(), 1u);
+  EXPECT_TRUE(d.resolved["geometry"][0]["derived"].contains("entrance"));
+  trace_settings t;
+  t.photons = d.solver.photons;
+  t.seed = d.solver.seed;
+  const trace_result res = trace_photons(*d.scn, t);
+  ASSERT_TRUE(res.ledger.closes());
+  EXPECT_EQ(res.ledger.escaped, 0u);
+  EXPECT_EQ(res.ledger.returned + res.ledger.absorbed(), photons);
+  const double f = double(res.ledger.returned) / double(photons);
+  EXPECT_NEAR(f, R, test::z_bound() * test::binomial_sigma(R, photons));
+}
 }  // namespace
 }  // namespace lg

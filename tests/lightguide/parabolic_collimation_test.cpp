@@ -71,7 +71,7 @@ TEST(parabolic_collimation, flux_into_a_far_detector) {
   scene sc;
   const int silver = sc.add_material("silver", make_mirror(R, 0.0));
   sc.add_object({"reflector", make_parabolic_reflector(s), {silver}, -1});
-  irradiance_plane d;
+  irradiance_detector d;
   d.id = "far";
   d.center = vec3(0, 0, Z);
   d.normal = -vec3::UnitZ();

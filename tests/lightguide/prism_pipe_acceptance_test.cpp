@@ -50,7 +50,7 @@ prism_run run_prism(double theta, double absorption_per_mm, uint64_t photons, ui
   s.add_object({"pipe", std::move(parts[0].mesh), {pmma, pmma, pmma, pmma}, pmma});
   const double ra = ps.apex_radius();
   for (int end = 0; end < 2; ++end) {
-    irradiance_plane d;
+    irradiance_detector d;
     d.id = end ? "exit" : "back";
     d.center = vec3(0, 0, end ? ps.length + 0.01 : -0.01);
     d.normal = vec3(0, 0, end ? -1.0 : 1.0);
