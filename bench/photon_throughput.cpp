@@ -52,7 +52,7 @@ struct pipe_fixture {
   pipe_fixture() {
     const int wall = s.add_material("mirror", lg::make_mirror(0.95, 0.0));
     s.add_object({"pipe", make_tube(), {wall}, -1});
-    lg::irradiance_plane exit;
+    lg::irradiance_detector exit;
     exit.id = "exit";
     exit.center = vec3(0.0, 0.0, length + 1.0);
     exit.normal = -vec3::UnitZ();
