@@ -138,8 +138,8 @@ TEST(cylinder_detector, sppm_irradiance_matches_the_closed_form) {
   s.add_source(make_point_source(flux, d.center + zs * d.normal));
   s.commit();
   sppm_settings st;
-  st.passes = 24;
-  st.photons_per_pass = 40'000;
+  st.passes = 48;  // enough passes that each cell's error estimate is itself good to ~10 %
+  st.photons_per_pass = 20'000;
   st.seed = test::test_seed();
   st.threads = 2;
   const sppm_result r = run_sppm(s, st);
