@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   ro.cancel = &interrupted;
   auto* run = app.add_subcommand("run", "trace a design spec and write results");
   auto* spec_opt = run->add_option("spec", ro.spec, "design spec (JSON)");
-  auto* out_opt = run->add_option("-o,--output", ro.out, "results directory");
+  run->add_option("-o,--output", ro.out, "results directory (with --resume: the run's own)");
   auto* photons_opt = run->add_option("--photons", ro.photons, "photon count (overrides solver.photons)")
       ->check(CLI::Range(uint64_t(1), uint64_t(1'000'000'000'000)));
   auto* seed_opt = run->add_option("--seed", ro.seed, "random seed (overrides solver.seed)");
@@ -93,7 +93,6 @@ int main(int argc, char** argv) {
       if (!ro.resume.empty() && !ro.out.empty() &&
           std::filesystem::path(ro.out).lexically_normal() != std::filesystem::path(ro.resume).lexically_normal())
         throw lg::spec_error("--resume writes into the run's own directory; drop -o or give the same");
-      (void)out_opt;
       return lg::run_command(ro);
     }
     if (mesh.app->parsed()) return mesh.run();
