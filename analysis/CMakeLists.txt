@@ -1,4 +1,5 @@
 add_library(lightguide_analysis
+  axial_emission.cpp
   detector_stats.cpp
   report_html.cpp
   results.cpp

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/axial_emission.h"
 #include "analysis/report_html.h"
 #include "core/exr_image.h"
 #include "core/png_image.h"
@@ -159,6 +160,8 @@ run_report reduce_run(const run_record& r) {
       if (has_photons) j["histogram"] = hist_json;
       uniformity_result u = uniformity_from_cells(s.cell_lux, d.nx, roi, r.seed);
       j["uniformity"] = uniformity_json(u, targets);
+      if (d.shape == detector_shape::cylinder)
+        j["axial_emission"] = to_json(axial_emission_from_cells(d, s.cell_lux));
       rep.uniformity.push_back(std::move(u));
       detectors[d.id] = j;
       rep.detectors.push_back(std::move(s));
@@ -166,6 +169,9 @@ run_report reduce_run(const run_record& r) {
       hist_json["estimator"] = "histogram";
       uniformity_result u = uniformity_from_batches(t.detectors[i], d.nx, t.batch_photons, roi);
       hist_json["uniformity"] = uniformity_json(u, targets);
+      if (d.shape == detector_shape::cylinder)
+        hist_json["axial_emission"] =
+            to_json(axial_emission_from_counts(d, t.detectors[i], t, r.emitted_lm));
       rep.uniformity.push_back(std::move(u));
       detectors[d.id] = hist_json;
       rep.detectors.push_back(std::move(hist));
