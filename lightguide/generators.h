@@ -168,9 +168,12 @@ struct perforated_guide_settings {
   std::string face = "back";   // bar: back (-y), front (+y), left (-x), right (+x)
   double azimuth_deg = 270.0;  // rod: direction of the drilled face, from local x towards y
   double offset = 0.0;         // mm, across the face from its centre line
+  int rows = 1;                // holes side by side across the face at each z
+  double row_pitch = 0.0;      // mm between rows (rows > 1)
   bool through = false;
   int hole_segments = 32;
-  std::vector<hole_spec> holes;  // resolved positions, sorted along z
+  std::vector<hole_spec> holes;  // resolved positions, sorted along z (one per row at each)
+  std::vector<double> row_offsets() const;  // across the face, mm
   struct back_reflector_t {
     double gap = 0.5;
   };
@@ -188,8 +191,12 @@ std::vector<double> hole_positions(const std::string& distribution, int count, d
                                    double start, double end, double density_ratio);
 // Parts: the solid (roles entrance_face, end_face, front_face, back_face, side_faces for a bar;
 // entrance_face, end_face, side for a rod; hole_walls, hole_bottoms) and the optional
-// back_reflector and end_mirror surfaces. Throws std::runtime_error when a boolean fails.
+// back_reflector and end_mirror surfaces. A bar is built directly (linear in the holes), a rod
+// by a CGAL boolean. Throws std::runtime_error when a boolean fails.
 std::vector<generated_part> make_perforated_guide(const perforated_guide_settings& s);
+// The solid (bar or rod) cut by one CGAL boolean, in local coordinates (not placed): what the
+// rod uses, and the reference the directly built bar is tested against.
+triangle_mesh drill_by_boolean(const perforated_guide_settings& s);
 perforated_guide_settings read_perforated_guide_settings(const spec_node& n);
 generated_geometry create_perforated_solid_guide(const spec_node& n);
 

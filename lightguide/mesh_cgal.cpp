@@ -3,12 +3,14 @@
 // (CGAL example corefinement_mesh_union_with_attributes.cpp).
 #include "lightguide/mesh_cgal.h"
 
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <map>
 #include <memory>
@@ -21,6 +23,10 @@ using kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using surface_mesh = CGAL::Surface_mesh<kernel::Point_3>;
 using face_index = surface_mesh::Face_index;
 using role_map = surface_mesh::Property_map<face_index, int>;
+using cdt_vertex = CGAL::Triangulation_vertex_base_with_info_2<uint32_t, kernel>;
+using cdt_face = CGAL::Constrained_triangulation_face_base_2<kernel>;
+using cdt = CGAL::Constrained_Delaunay_triangulation_2<
+    kernel, CGAL::Triangulation_data_structure_2<cdt_vertex, cdt_face>, CGAL::Exact_predicates_tag>;
 
 // Builds a halfedge mesh; false when a face cannot be added (non-manifold or flipped).
 bool to_surface_mesh(const triangle_mesh& m, surface_mesh& out, role_map* roles,
@@ -139,6 +145,34 @@ triangle_mesh mesh_difference(const triangle_mesh& a, const triangle_mesh& b) {
     result.add_triangle(t[0], t[1], t[2], uint16_t(role));
   }
   return result;
+}
+
+std::vector<std::array<uint32_t, 3>> triangulate_with_holes(
+    const std::vector<Eigen::Vector2d>& outer,
+    const std::vector<std::vector<Eigen::Vector2d>>& holes) {
+  cdt t;
+  std::vector<int> loop_of;  // per point: -1 outer, else its hole
+  const auto add_loop = [&](const std::vector<Eigen::Vector2d>& pts, int loop) {
+    std::vector<cdt::Vertex_handle> v;
+    for (const auto& p : pts) {
+      v.push_back(t.insert(kernel::Point_2(p.x(), p.y())));
+      v.back()->info() = uint32_t(loop_of.size());
+      loop_of.push_back(loop);
+    }
+    for (size_t i = 0; i < v.size(); ++i) t.insert_constraint(v[i], v[(i + 1) % v.size()]);
+  };
+  add_loop(outer, -1);
+  for (size_t h = 0; h < holes.size(); ++h) add_loop(holes[h], int(h));
+  if (t.number_of_vertices() != loop_of.size())
+    throw mesh_boolean_error("triangulation: two points of the face coincide");
+  // Convex holes: a face is inside a hole exactly when all its corners lie on that hole.
+  std::vector<std::array<uint32_t, 3>> tris;
+  for (auto f = t.finite_faces_begin(); f != t.finite_faces_end(); ++f) {
+    const uint32_t a = f->vertex(0)->info(), b = f->vertex(1)->info(), c = f->vertex(2)->info();
+    if (loop_of[a] >= 0 && loop_of[a] == loop_of[b] && loop_of[a] == loop_of[c]) continue;
+    tris.push_back({a, b, c});
+  }
+  return tris;
 }
 
 }  // namespace lg

@@ -2,6 +2,7 @@
 // so that only mesh_cgal.cpp pays CGAL's compile time.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -31,5 +32,13 @@ cgal_mesh_report cgal_inspect(const triangle_mesh& m);
 // a keep their role, faces from b's boundary keep b's role (roles merged by name). Throws
 // mesh_boolean_error saying which check failed.
 triangle_mesh mesh_difference(const triangle_mesh& a, const triangle_mesh& b);
+
+// Triangulates a convex polygon minus convex holes in the plane (constrained Delaunay, no
+// added points): outer and each hole as vertex loops in either orientation, holes disjoint and
+// strictly inside. Returns counter-clockwise triangles indexing the points in the order outer,
+// holes[0], holes[1], ... Throws mesh_boolean_error on coincident points.
+std::vector<std::array<uint32_t, 3>> triangulate_with_holes(
+    const std::vector<Eigen::Vector2d>& outer,
+    const std::vector<std::vector<Eigen::Vector2d>>& holes);
 
 }  // namespace lg

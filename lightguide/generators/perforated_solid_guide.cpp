@@ -1,7 +1,9 @@
 // perforated_solid_guide: a solid dielectric bar (rectangular) or rod (round) with cylindrical
-// blind or through holes drilled into one face, cut by CGAL corefinement booleans. Light fed
-// into the entrance face travels by TIR and is scattered out where it meets the holes: an LED
-// bar or a light line. Roles survive the boolean (see mesh_cgal.cpp).
+// blind or through holes drilled into one face. Light fed into the entrance face travels by TIR
+// and is scattered out where it meets the holes: an LED bar, a light line or (with rows) a
+// dotted panel. A bar is built directly as mesh topology (linear in the holes: 10,000 holes in
+// seconds); a rod, whose holes cross several facets, is cut by one CGAL corefinement boolean
+// (roles survive it, see mesh_cgal.cpp; superlinear, about 40 s for 2,000 holes).
 //
 //   key             type     default  unit / range    meaning
 //   material        material -        dielectric      the guide (PMMA, PC)
@@ -18,6 +20,9 @@
 //     offset        number   0        mm              hole axes' offset across the face from its
 //                                                     centre line (bar: along x or y; rod:
 //                                                     tangential)
+//     rows          integer  1        [1, 100000]     holes side by side across the face at each
+//                                                     z, centred on the offset
+//     row_pitch     number   -        mm, > 0         spacing of the rows (rows > 1)
 //     diameter      number   -        mm, > 0         (default for the positions list)
 //     depth         number   -        mm, > 0         blind holes: from the face (rod: from the
 //     flat
@@ -143,17 +148,135 @@ triangle_mesh make_rod(const perforated_guide_settings& s) {
 triangle_mesh make_tool(const perforated_guide_settings& s, const drill_face& df) {
   triangle_mesh tool;
   tool.roles = {"hole_walls", "hole_entry", "hole_bottoms"};
-  for (const hole_spec& h : s.holes) {
-    const double margin = std::max(1.0, 0.2 * h.diameter);
-    const vec3 base = -df.inward * (df.surface + margin) + df.across * s.offset + vec3(0, 0, h.z);
-    // Through holes reach past the far side (for a rod its farthest point, the radius).
-    const double far = s.rod ? df.surface + s.radius : df.extent;
-    const double len = margin + (s.through ? far + margin : h.depth);
-    triangle_mesh c = make_cylinder(base, df.inward, 0.5 * h.diameter, len, s.hole_segments);
-    c.roles = {"hole_walls", "hole_entry", "hole_bottoms"};  // side, base_cap (outside), top_cap
-    tool.append(c);
-  }
+  for (const hole_spec& h : s.holes)
+    for (double across : s.row_offsets()) {
+      const double margin = std::max(1.0, 0.2 * h.diameter);
+      const vec3 base = -df.inward * (df.surface + margin) + df.across * across + vec3(0, 0, h.z);
+      // Through holes reach past the far side (for a rod its farthest point, the radius).
+      const double far = s.rod ? df.surface + s.radius : df.extent;
+      const double len = margin + (s.through ? far + margin : h.depth);
+      triangle_mesh c = make_cylinder(base, df.inward, 0.5 * h.diameter, len, s.hole_segments);
+      c.roles = {"hole_walls", "hole_entry", "hole_bottoms"};  // side, base_cap (outside), top_cap
+      tool.append(c);
+    }
   return tool;
+}
+
+// The drilled bar built directly, with the vertices the boolean would give: the bar is cut
+// into slabs, each holding one column of holes (cut halfway between neighbouring rims), so the
+// drilled face of a slab is a rectangle minus its holes, triangulated on its own (constrained
+// Delaunay). Walls and bottoms are make_cylinder's. Linear in the holes; the boolean of one
+// face against 10,000 holes takes an hour and leaves slivers.
+triangle_mesh make_drilled_bar(const perforated_guide_settings& s, const drill_face& df) {
+  triangle_mesh m;
+  m.roles = {"entrance_face", "end_face",   "back_face",   "front_face",
+             "side_faces",    "hole_walls", "hole_bottoms"};
+  // Section axes: ea across the drilled face, eb out of it; the drilled face at b = B.
+  const vec3 ea = df.across, eb = -df.inward, ez = vec3::UnitZ();
+  const double A = df.half_across, B = 0.5 * df.extent;
+  const auto long_role = [&](const vec3& out) -> uint16_t {
+    return out.y() < -0.5 ? 2 : out.y() > 0.5 ? 3 : 4;
+  };
+  const auto vertex = [&](double a, double b, double z) {
+    return uint32_t(m.add_vertex(ea * a + eb * b + ez * z));
+  };
+  // Winds each face so that its normal points along out (outward from the solid).
+  const auto tri = [&](uint32_t i, uint32_t j, uint32_t k, const vec3& out, uint16_t role) {
+    const vec3 n = (m.positions[j] - m.positions[i]).cross(m.positions[k] - m.positions[i]);
+    if (n.dot(out) >= 0.0)
+      m.add_triangle(i, j, k, role);
+    else
+      m.add_triangle(i, k, j, role);
+  };
+  const auto quad = [&](uint32_t p0, uint32_t p1, uint32_t q1, uint32_t q0, const vec3& out,
+                        uint16_t role) {
+    tri(p0, p1, q1, out, role);
+    tri(p0, q1, q0, out, role);
+  };
+
+  // Cuts along z: the ends and the middle of each gap between neighbouring rims.
+  const size_t n = s.holes.size();
+  std::vector<double> cut{0.0};
+  for (size_t k = 1; k < n; ++k)
+    cut.push_back(0.5 * (s.holes[k - 1].z + 0.5 * s.holes[k - 1].diameter + s.holes[k].z -
+                         0.5 * s.holes[k].diameter));
+  cut.push_back(s.length);
+  // Corners of the section at every cut: (-A,-B), (A,-B), (A,B), (-A,B).
+  std::vector<std::array<uint32_t, 4>> ring;
+  for (double z : cut)
+    ring.push_back({vertex(-A, -B, z), vertex(A, -B, z), vertex(A, B, z), vertex(-A, B, z)});
+  quad(ring[0][0], ring[0][3], ring[0][2], ring[0][1], -ez, 0);
+  quad(ring[n][0], ring[n][1], ring[n][2], ring[n][3], ez, 1);
+
+  // The rim directions, as make_cylinder lays them out around the drilling axis.
+  const frame fr(df.inward.normalized());
+  std::vector<double> ra, rz;
+  for (int i = 0; i < s.hole_segments; ++i) {
+    const double phi = 2.0 * pi * i / s.hole_segments;
+    const vec3 radial = fr.s * std::cos(phi) + fr.t * std::sin(phi);
+    ra.push_back(radial.dot(ea));
+    rz.push_back(radial.dot(ez));
+  }
+  const std::vector<double> rows = s.row_offsets();
+  const int seg = s.hole_segments;
+  for (size_t k = 0; k < n; ++k) {
+    const hole_spec& h = s.holes[k];
+    const double r = 0.5 * h.diameter;
+    const auto& c0 = ring[k];
+    const auto& c1 = ring[k + 1];
+    quad(c0[0], c1[0], c1[3], c0[3], -ea, long_role(-ea));
+    quad(c0[1], c1[1], c1[2], c0[2], ea, long_role(ea));
+    // A face of the slab (corners at b = +-B) minus the rims at that b, in (z, a).
+    const auto holed_face = [&](double b, const std::vector<uint32_t>& rims) {
+      const int lo = b > 0 ? 3 : 0, hi = b > 0 ? 2 : 1;  // corners at a = -A and a = A
+      const std::vector<Eigen::Vector2d> outer{{cut[k], -A}, {cut[k + 1], -A},
+                                               {cut[k + 1], A}, {cut[k], A}};
+      std::vector<uint32_t> ids{c0[lo], c1[lo], c1[hi], c0[hi]};
+      std::vector<std::vector<Eigen::Vector2d>> loops;
+      for (size_t q = 0; q < rows.size(); ++q) {
+        loops.emplace_back();
+        for (int i = 0; i < seg; ++i) {
+          loops.back().emplace_back(h.z + r * rz[i], rows[q] + r * ra[i]);
+          ids.push_back(rims[q * seg + i]);
+        }
+      }
+      const vec3 out = b > 0 ? eb : -eb;
+      for (const auto& t : triangulate_with_holes(outer, loops))
+        tri(ids[t[0]], ids[t[1]], ids[t[2]], out, long_role(out));
+    };
+    const auto ring_at = [&](double b) {
+      std::vector<uint32_t> v;
+      for (double c : rows)
+        for (int i = 0; i < seg; ++i) v.push_back(vertex(c + r * ra[i], b, h.z + r * rz[i]));
+      return v;
+    };
+    const std::vector<uint32_t> rim = ring_at(B);
+    holed_face(B, rim);
+    std::vector<uint32_t> bottom;
+    if (s.through) {
+      bottom = ring_at(-B);
+      holed_face(-B, bottom);
+    } else {
+      bottom = ring_at(B - h.depth);
+      quad(c0[0], c0[1], c1[1], c1[0], -eb, long_role(-eb));
+    }
+    for (size_t q = 0; q < rows.size(); ++q) {
+      const vec3 axis = ea * rows[q] + ez * h.z;  // the hole axis, projected on the section
+      for (int i = 0; i < seg; ++i) {
+        const uint32_t a0 = rim[q * seg + i], a1 = rim[q * seg + (i + 1) % seg];
+        const uint32_t b0 = bottom[q * seg + i], b1 = bottom[q * seg + (i + 1) % seg];
+        const vec3 mid = 0.5 * (m.positions[a0] + m.positions[a1]);
+        const vec3 in = axis - (mid - eb * mid.dot(eb));  // towards the axis: out of the solid
+        quad(a0, a1, b1, b0, in, 5);
+      }
+      if (!s.through) {
+        const uint32_t centre = vertex(rows[q], B - h.depth, h.z);
+        for (int i = 0; i < seg; ++i)
+          tri(centre, bottom[q * seg + i], bottom[q * seg + (i + 1) % seg], eb, 6);
+      }
+    }
+  }
+  return m;
 }
 
 }  // namespace
@@ -183,6 +306,12 @@ std::vector<double> hole_positions(const std::string& distribution, int count, d
   return z;
 }
 
+std::vector<double> perforated_guide_settings::row_offsets() const {
+  std::vector<double> a;
+  for (int q = 0; q < rows; ++q) a.push_back(offset + (q - 0.5 * (rows - 1)) * row_pitch);
+  return a;
+}
+
 void perforated_guide_settings::check() const {
   if (rod ? !(radius > 0.0) : !(width > 0.0 && thickness > 0.0))
     throw settings_error(rod ? "/radius" : "/width", "the section must have a positive size");
@@ -191,6 +320,7 @@ void perforated_guide_settings::check() const {
   if (!rod && face != "back" && face != "front" && face != "left" && face != "right")
     throw settings_error("/holes/face", "must be back, front, left or right, got '" + face + "'");
   if (hole_segments < 6) throw settings_error("/holes/segments", "must be at least 6");
+  if (rows < 1) throw settings_error("/holes/rows", "must be at least 1");
   if (holes.empty()) throw settings_error("/holes", "the pattern has no holes");
   if (back_reflector && !(back_reflector->gap > 0.0))
     throw settings_error("/back_reflector/gap", "must be > 0");
@@ -204,10 +334,17 @@ void perforated_guide_settings::check() const {
                   h.diameter);
     if (!(h.diameter > 0.0))
       throw settings_error("/holes", std::string(where) + ": diameter must be > 0");
-    if (std::abs(offset) + 0.5 * h.diameter > df.half_across - min_wall)
+    const double span = 0.5 * (rows - 1) * row_pitch;  // outermost row from the offset
+    if (std::abs(offset) + span + 0.5 * h.diameter > df.half_across - min_wall)
       throw settings_error("/holes", std::string(where) +
                                          " does not fit across the face (half-width " +
-                                         mm(df.half_across) + " mm, offset " + mm(offset) + " mm)");
+                                         mm(df.half_across) + " mm, offset " + mm(offset) +
+                                         " mm, outermost row " + mm(span) + " mm beyond it)");
+    if (rows > 1 && !(row_pitch >= h.diameter + min_wall))
+      throw settings_error("/holes/row_pitch", std::string(where) + ": rows " + mm(row_pitch) +
+                                                   " mm apart overlap (less than the diameter "
+                                                   "plus " +
+                                                   mm(min_wall) + " mm)");
     if (!through && !(h.depth > 0.0 && h.depth < df.extent - min_wall))
       throw settings_error("/holes", std::string(where) + ": depth must be in (0, " +
                                          mm(df.extent - min_wall) + ") mm, got " + mm(h.depth) +
@@ -220,14 +357,21 @@ void perforated_guide_settings::check() const {
   }
 }
 
+triangle_mesh drill_by_boolean(const perforated_guide_settings& s) {
+  s.check();
+  triangle_mesh solid = mesh_difference(s.rod ? make_rod(s) : make_bar(s), make_tool(s, face_of(s)));
+  for (uint16_t r : solid.face_role)
+    if (solid.roles[r] == "hole_entry")
+      throw mesh_boolean_error("boolean: a hole's outer cap survived");
+  drop_empty_roles(solid);
+  return solid;
+}
+
 std::vector<generated_part> make_perforated_guide(const perforated_guide_settings& s) {
   s.check();
   const guide_frame f = guide_frame::from(s.origin, s.axis, s.up);
   const drill_face df = face_of(s);
-  triangle_mesh solid = mesh_difference(s.rod ? make_rod(s) : make_bar(s), make_tool(s, df));
-  for (uint16_t r : solid.face_role)
-    if (solid.roles[r] == "hole_entry")
-      throw mesh_boolean_error("boolean: a hole's outer cap survived");
+  triangle_mesh solid = s.rod ? drill_by_boolean(s) : make_drilled_bar(s, df);
   drop_empty_roles(solid);
   transform(solid, f);
   std::vector<generated_part> parts;
@@ -281,6 +425,8 @@ perforated_guide_settings read_perforated_guide_settings(const spec_node& n) {
   else
     s.face = h.string("face", s.face);
   s.offset = h.number("offset", 0.0);
+  s.rows = int(h.integer_in("rows", s.rows, 1, 100000));
+  if (s.rows > 1) s.row_pitch = h.number_in("row_pitch", std::nullopt, 0.0, HUGE_VAL, true);
   s.through = h.boolean("through", false);
   s.hole_segments = int(h.integer_in("segments", s.hole_segments, 6, 1024));
   const std::string dist = h.string("distribution", "uniform");
@@ -354,7 +500,8 @@ generated_geometry create_perforated_solid_guide(const spec_node& n) {
     if (!s.through) j["depth"] = h.depth;
     holes.push_back(j);
   }
-  g.derived = {{"hole_count", s.holes.size()}, {"holes", holes}};
+  g.derived = {{"hole_count", s.holes.size() * size_t(s.rows)}, {"holes", holes}};
+  if (s.rows > 1) g.derived["row_offsets"] = s.row_offsets();
   return g;
 }
 

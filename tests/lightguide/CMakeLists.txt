@@ -7,6 +7,7 @@ add_executable(lightguide_tests
   parabolic_collimation_test.cpp
   perforated_extraction_test.cpp
   prism_pipe_acceptance_test.cpp
+  perforated_scale_test.cpp
 )
 target_include_directories(lightguide_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lightguide_tests PRIVATE lightguide_spec GTest::gtest_main)
