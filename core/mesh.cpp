@@ -1,6 +1,6 @@
 #include "core/mesh.h"
 
-#include <map>
+#include <algorithm>
 #include <sstream>
 
 namespace lg {
@@ -34,32 +34,57 @@ std::string triangle_mesh::to_string() const {
 
 std::optional<std::string> check_closed(const triangle_mesh& m) {
   if (m.triangles.empty()) return "mesh has no faces";
-  // Directed edge -> face using it. A closed, consistently oriented 2-manifold uses every
-  // directed edge exactly once and its reverse exactly once.
-  std::map<std::pair<uint32_t, uint32_t>, size_t> directed;
-  for (size_t f = 0; f < m.triangles.size(); ++f) {
+  // The first face (in order) that refers to a missing vertex or has no area.
+  size_t bad = m.triangles.size();
+  std::string bad_message;
+  for (size_t f = 0; f < m.triangles.size() && bad == m.triangles.size(); ++f) {
     const auto& t = m.triangles[f];
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 3 && bad_message.empty(); ++k)
       if (t[k] >= m.positions.size())
-        return "face " + std::to_string(f) + " refers to vertex " + std::to_string(t[k]) +
-               " which does not exist";
-    const vec3 e1 = m.positions[t[1]] - m.positions[t[0]];
-    const vec3 e2 = m.positions[t[2]] - m.positions[t[0]];
-    if (e1.cross(e2).norm() <= 1e-14 * std::max(1.0, e1.squaredNorm() + e2.squaredNorm()))
-      return "face " + std::to_string(f) + " is degenerate (zero area)";
-    for (int k = 0; k < 3; ++k) {
-      const auto e = std::make_pair(t[k], t[(k + 1) % 3]);
-      auto [it, fresh] = directed.emplace(e, f);
-      if (!fresh)
-        return "face " + std::to_string(f) + " shares edge (" + std::to_string(e.first) + ", " +
-               std::to_string(e.second) + ") with face " + std::to_string(it->second) +
-               " in the same direction (non-manifold or inconsistently oriented)";
+        bad_message = "face " + std::to_string(f) + " refers to vertex " + std::to_string(t[k]) +
+                      " which does not exist";
+    if (bad_message.empty()) {
+      const vec3 e1 = m.positions[t[1]] - m.positions[t[0]];
+      const vec3 e2 = m.positions[t[2]] - m.positions[t[0]];
+      if (e1.cross(e2).norm() <= 1e-14 * std::max(1.0, e1.squaredNorm() + e2.squaredNorm()))
+        bad_message = "face " + std::to_string(f) + " is degenerate (zero area)";
     }
+    if (!bad_message.empty()) bad = f;
   }
-  for (const auto& [e, f] : directed)
-    if (!directed.count({e.second, e.first}))
-      return "face " + std::to_string(f) + " has a boundary edge (" + std::to_string(e.first) +
-             ", " + std::to_string(e.second) + "): the mesh is open";
+  // A closed, consistently oriented 2-manifold uses every directed edge exactly once and its
+  // reverse exactly once. Directed edges (from << 32 | to, 3 face + corner) of the faces before
+  // the bad one, sorted: 16 bytes an edge (a std::map took about 200 bytes a face).
+  std::vector<std::pair<uint64_t, uint64_t>> directed;
+  directed.reserve(3 * bad);
+  for (size_t f = 0; f < bad; ++f)
+    for (int k = 0; k < 3; ++k)
+      directed.push_back({uint64_t(m.triangles[f][k]) << 32 | m.triangles[f][(k + 1) % 3],
+                          3 * uint64_t(f) + k});
+  std::sort(directed.begin(), directed.end());
+  // An edge used twice: report the face that reuses it first in face order, as a scan would.
+  size_t reuse = directed.size();
+  for (size_t i = 0; i + 1 < directed.size(); ++i)
+    if (directed[i + 1].first == directed[i].first &&
+        (reuse == directed.size() || directed[i + 1].second < directed[reuse].second) &&
+        (i == 0 || directed[i - 1].first != directed[i].first))
+      reuse = i + 1;
+  if (reuse < directed.size()) {
+    const uint64_t e = directed[reuse].first;
+    return "face " + std::to_string(directed[reuse].second / 3) + " shares edge (" +
+           std::to_string(e >> 32) + ", " + std::to_string(e & 0xffffffffu) + ") with face " +
+           std::to_string(directed[reuse - 1].second / 3) +
+           " in the same direction (non-manifold or inconsistently oriented)";
+  }
+  if (bad < m.triangles.size()) return bad_message;
+  for (const auto& [e, corner] : directed) {
+    const uint64_t reverse = (e & 0xffffffffu) << 32 | e >> 32;
+    const auto it = std::lower_bound(directed.begin(), directed.end(),
+                                     std::make_pair(reverse, uint64_t(0)));
+    if (it == directed.end() || it->first != reverse)
+      return "face " + std::to_string(corner / 3) + " has a boundary edge (" +
+             std::to_string(e >> 32) + ", " + std::to_string(e & 0xffffffffu) +
+             "): the mesh is open";
+  }
   return std::nullopt;
 }
 

@@ -175,7 +175,7 @@ void scene::mark_sharp_faces(geometry_record& rec) { mark_sharp(rec.vertices, re
 
 void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface) {
   geometry_record rec;
-  rec.vertices.reserve(mesh.positions.size());
+  rec.vertices.reserve(mesh.positions.size() + 1);  // + Embree's padding, below
   for (const vec3& p : mesh.positions) rec.vertices.push_back(p.cast<float>());
   rec.triangles = mesh.triangles;
   rec.info.resize(mesh.triangles.size());
@@ -200,17 +200,16 @@ void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface)
   mark_sharp_faces(rec);
 
   RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-  // Buffers made by Embree itself come padded for its 16-byte vertex loads.
-  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                         RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                         rec.vertices.size()));
-  for (size_t i = 0; i < rec.vertices.size(); ++i)
-    for (int k = 0; k < 3; ++k) vb[3 * i + k] = rec.vertices[i][k];
-  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0,
-                                                            RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                            rec.triangles.size()));
-  for (size_t i = 0; i < rec.triangles.size(); ++i)
-    for (int k = 0; k < 3; ++k) ib[3 * i + k] = rec.triangles[i][k];
+  // Embree reads the record's own arrays (no second copy: 12 bytes a vertex and a triangle).
+  // Its 16-byte vertex loads may read 4 bytes past the last vertex: one spare vertex, not
+  // counted, pads the array.
+  const size_t vertex_count = rec.vertices.size();
+  rec.vertices.push_back(vec3f::Zero());
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, rec.vertices.data(),
+                             0, sizeof(vec3f), vertex_count);
+  static_assert(sizeof(std::array<uint32_t, 3>) == 3 * sizeof(unsigned));
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, rec.triangles.data(),
+                             0, sizeof(std::array<uint32_t, 3>), rec.triangles.size());
   rtcCommitGeometry(g);
   const unsigned id = rtcAttachGeometry(rtc_scene_, g);
   rtcReleaseGeometry(g);

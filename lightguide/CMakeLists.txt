@@ -17,4 +17,5 @@ add_library(lightguide_spec
 target_include_directories(lightguide_spec PUBLIC ${PROJECT_SOURCE_DIR})
 # GCC 12 reports false -Warray-bounds positives inside nlohmann::json and std::map.
 target_compile_options(lightguide_spec PRIVATE -Wno-array-bounds)
-target_link_libraries(lightguide_spec PUBLIC lightguide_core nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL)
+include(CGAL_TBB_support)  # CGAL::TBB_support: parallel self-intersection tests
+target_link_libraries(lightguide_spec PUBLIC lightguide_core nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL CGAL::TBB_support)

@@ -1,4 +1,6 @@
 // The one translation unit of the generators that includes CGAL (about a minute to compile).
+// Self-intersection tests run on TBB threads (CGAL_LINKED_WITH_TBB): on a 5.7 million triangle
+// prism pipe they are most of the build, with many exact (coplanar) predicates.
 // Roles survive the boolean through a corefinement visitor writing a face property map
 // (CGAL example corefinement_mesh_union_with_attributes.cpp).
 #include "lightguide/mesh_cgal.h"
@@ -67,7 +69,7 @@ struct role_visitor : public pmp::Corefinement::Default_visitor<surface_mesh> {
 
 std::string describe(const char* which, const surface_mesh& m) {
   if (!CGAL::is_closed(m)) return std::string(which) + " is not closed";
-  if (pmp::does_self_intersect(m)) return std::string(which) + " intersects itself";
+  if (pmp::does_self_intersect<CGAL::Parallel_if_available_tag>(m)) return std::string(which) + " intersects itself";
   if (!pmp::does_bound_a_volume(m)) return std::string(which) + " does not bound a volume";
   return "";
 }
@@ -82,7 +84,7 @@ cgal_mesh_report cgal_inspect(const triangle_mesh& m) {
     return r;
   }
   r.closed = CGAL::is_closed(sm);
-  r.self_intersects = pmp::does_self_intersect(sm);
+  r.self_intersects = pmp::does_self_intersect<CGAL::Parallel_if_available_tag>(sm);
   r.area = pmp::area(sm);
   if (r.closed) r.volume = pmp::volume(sm);
   return r;
@@ -121,7 +123,7 @@ triangle_mesh mesh_difference(const triangle_mesh& a, const triangle_mesh& b) {
     throw mesh_boolean_error(
         "boolean: CGAL could not compute the difference (non-manifold result)");
   if (!CGAL::is_closed(ma)) throw mesh_boolean_error("boolean: the result is not closed");
-  if (pmp::does_self_intersect(ma))
+  if (pmp::does_self_intersect<CGAL::Parallel_if_available_tag>(ma))
     throw mesh_boolean_error("boolean: the result intersects itself (rounding of new vertices)");
 
   ma.collect_garbage();  // compacts indices and the property maps with them

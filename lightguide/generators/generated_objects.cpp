@@ -124,10 +124,10 @@ void add_generated_geometry(const spec_node& entry, const std::string& id, const
       entry.fail(what + " intersects itself; check the dimensions (e.g. bend radius, gaps)");
     json info = {{"triangles", part.mesh.triangles.size()}, {"area_mm2", rep.area}};
     if (part.solid) info["volume_mm3"] = std::abs(rep.volume);
+    std::vector<size_t> per_role(part.mesh.roles.size(), 0);  // not a json lookup per face
+    for (uint16_t r : part.mesh.face_role) ++per_role[r];
     json faces = json::object();
-    for (size_t r = 0; r < part.mesh.roles.size(); ++r) faces[part.mesh.roles[r]] = 0;
-    for (uint16_t r : part.mesh.face_role)
-      faces[part.mesh.roles[r]] = faces[part.mesh.roles[r]].get<int>() + 1;
+    for (size_t r = 0; r < part.mesh.roles.size(); ++r) faces[part.mesh.roles[r]] = per_role[r];
     info["faces_per_role"] = faces;
     derived["parts"][obj.id] = info;
 
