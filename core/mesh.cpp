@@ -58,8 +58,8 @@ std::optional<std::string> check_closed(const triangle_mesh& m) {
   directed.reserve(3 * bad);
   for (size_t f = 0; f < bad; ++f)
     for (int k = 0; k < 3; ++k)
-      directed.push_back({uint64_t(m.triangles[f][k]) << 32 | m.triangles[f][(k + 1) % 3],
-                          3 * uint64_t(f) + k});
+      directed.push_back(
+          {uint64_t(m.triangles[f][k]) << 32 | m.triangles[f][(k + 1) % 3], 3 * uint64_t(f) + k});
   std::sort(directed.begin(), directed.end());
   // An edge used twice: report the face that reuses it first in face order, as a scan would.
   size_t reuse = directed.size();
@@ -78,8 +78,8 @@ std::optional<std::string> check_closed(const triangle_mesh& m) {
   if (bad < m.triangles.size()) return bad_message;
   for (const auto& [e, corner] : directed) {
     const uint64_t reverse = (e & 0xffffffffu) << 32 | e >> 32;
-    const auto it = std::lower_bound(directed.begin(), directed.end(),
-                                     std::make_pair(reverse, uint64_t(0)));
+    const auto it =
+        std::lower_bound(directed.begin(), directed.end(), std::make_pair(reverse, uint64_t(0)));
     if (it == directed.end() || it->first != reverse)
       return "face " + std::to_string(corner / 3) + " has a boundary edge (" +
              std::to_string(e >> 32) + ", " + std::to_string(e & 0xffffffffu) +

@@ -208,8 +208,8 @@ void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface)
   rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, rec.vertices.data(),
                              0, sizeof(vec3f), vertex_count);
   static_assert(sizeof(std::array<uint32_t, 3>) == 3 * sizeof(unsigned));
-  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, rec.triangles.data(),
-                             0, sizeof(std::array<uint32_t, 3>), rec.triangles.size());
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, rec.triangles.data(), 0,
+                             sizeof(std::array<uint32_t, 3>), rec.triangles.size());
   rtcCommitGeometry(g);
   const unsigned id = rtcAttachGeometry(rtc_scene_, g);
   rtcReleaseGeometry(g);

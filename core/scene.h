@@ -148,7 +148,7 @@ class scene {
     std::vector<uint64_t> sharp;
     bool is_sharp(unsigned prim) const { return (sharp[prim >> 6] >> (prim & 63)) & 1u; }
     double min_altitude = std::numeric_limits<double>::infinity();  // over all triangles
-    std::vector<vec3f> vertices;      // Embree's vertex buffer (shared), plus one padding vertex
+    std::vector<vec3f> vertices;  // Embree's vertex buffer (shared), plus one padding vertex
     std::vector<std::array<uint32_t, 3>> triangles;  // Embree's index buffer (shared)
   };
   void attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface);

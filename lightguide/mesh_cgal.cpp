@@ -69,7 +69,8 @@ struct role_visitor : public pmp::Corefinement::Default_visitor<surface_mesh> {
 
 std::string describe(const char* which, const surface_mesh& m) {
   if (!CGAL::is_closed(m)) return std::string(which) + " is not closed";
-  if (pmp::does_self_intersect<CGAL::Parallel_if_available_tag>(m)) return std::string(which) + " intersects itself";
+  if (pmp::does_self_intersect<CGAL::Parallel_if_available_tag>(m))
+    return std::string(which) + " intersects itself";
   if (!pmp::does_bound_a_volume(m)) return std::string(which) + " does not bound a volume";
   return "";
 }

@@ -229,8 +229,8 @@ triangle_mesh make_drilled_bar(const perforated_guide_settings& s, const drill_f
     // A face of the slab (corners at b = +-B) minus the rims at that b, in (z, a).
     const auto holed_face = [&](double b, const std::vector<uint32_t>& rims) {
       const int lo = b > 0 ? 3 : 0, hi = b > 0 ? 2 : 1;  // corners at a = -A and a = A
-      const std::vector<Eigen::Vector2d> outer{{cut[k], -A}, {cut[k + 1], -A},
-                                               {cut[k + 1], A}, {cut[k], A}};
+      const std::vector<Eigen::Vector2d> outer{
+          {cut[k], -A}, {cut[k + 1], -A}, {cut[k + 1], A}, {cut[k], A}};
       std::vector<uint32_t> ids{c0[lo], c1[lo], c1[hi], c0[hi]};
       std::vector<std::vector<Eigen::Vector2d>> loops;
       for (size_t q = 0; q < rows.size(); ++q) {
@@ -359,7 +359,8 @@ void perforated_guide_settings::check() const {
 
 triangle_mesh drill_by_boolean(const perforated_guide_settings& s) {
   s.check();
-  triangle_mesh solid = mesh_difference(s.rod ? make_rod(s) : make_bar(s), make_tool(s, face_of(s)));
+  triangle_mesh solid =
+      mesh_difference(s.rod ? make_rod(s) : make_bar(s), make_tool(s, face_of(s)));
   for (uint16_t r : solid.face_role)
     if (solid.roles[r] == "hole_entry")
       throw mesh_boolean_error("boolean: a hole's outer cap survived");
@@ -426,7 +427,10 @@ perforated_guide_settings read_perforated_guide_settings(const spec_node& n) {
     s.face = h.string("face", s.face);
   s.offset = h.number("offset", 0.0);
   s.rows = int(h.integer_in("rows", s.rows, 1, 100000));
-  if (s.rows > 1) s.row_pitch = h.number_in("row_pitch", std::nullopt, 0.0, HUGE_VAL, true);
+  if (s.rows > 1 || h.has("row_pitch"))
+    s.row_pitch =
+        h.number_in("row_pitch", s.rows > 1 ? std::nullopt : std::optional<double>(s.row_pitch),
+                    0.0, HUGE_VAL, true);
   s.through = h.boolean("through", false);
   s.hole_segments = int(h.integer_in("segments", s.hole_segments, 6, 1024));
   const std::string dist = h.string("distribution", "uniform");

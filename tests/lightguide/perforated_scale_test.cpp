@@ -25,9 +25,9 @@ std::map<std::string, role_measure> measure_roles(const triangle_mesh& m) {
     const auto& t = m.triangles[f];
     role_measure& r = out[m.roles[m.face_role[f]]];
     ++r.faces;
-    r.area += 0.5 * (m.positions[t[1]] - m.positions[t[0]])
-                        .cross(m.positions[t[2]] - m.positions[t[0]])
-                        .norm();
+    r.area +=
+        0.5 *
+        (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]).norm();
   }
   return out;
 }
@@ -61,8 +61,7 @@ void expect_same_solid(const perforated_guide_settings& s, const char* what) {
   const cgal_mesh_report rep = cgal_inspect(direct);
   EXPECT_TRUE(rep.manifold && rep.closed && !rep.self_intersects) << what;
   EXPECT_EQ(direct.roles, boolean.roles) << what;
-  EXPECT_NEAR(signed_volume(direct), signed_volume(boolean), 1e-9 * signed_volume(boolean))
-      << what;
+  EXPECT_NEAR(signed_volume(direct), signed_volume(boolean), 1e-9 * signed_volume(boolean)) << what;
   const auto a = measure_roles(direct), b = measure_roles(boolean);
   for (const auto& [role, m] : b) {
     ASSERT_TRUE(a.count(role)) << what << ": " << role;
@@ -89,35 +88,53 @@ TEST(perforated_scale, direct_bar_equals_the_boolean_surface_by_surface) {
   expect_same_solid(s, "through, left face");
 }
 
+TEST(perforated_scale, rows_must_fit_and_not_overlap) {
+  perforated_guide_settings s;
+  s.width = 12;
+  s.length = 50;
+  s.holes = {{25, 2, 1}};
+  s.rows = 3;
+  s.row_pitch = 2.005;  // rims 0.005 mm apart: less than the 0.01 mm wall
+  try {
+    s.check();
+    FAIL();
+  } catch (const settings_error& e) {
+    EXPECT_EQ(e.key, "/holes/row_pitch") << e.what();
+  }
+  s.row_pitch = 4.0;  // the outer rows reach 4 + 1 = 5 mm of the 6 mm half-width: fits
+  EXPECT_NO_THROW(s.check());
+  s.offset = 1.0;  // now 6 mm: no wall left
+  EXPECT_THROW(s.check(), settings_error);
+}
+
 TEST(perforated_scale, a_500_hole_panel_through_the_spec_is_closed_with_every_hole) {
   constexpr int rows = 10, columns = 50, seg = 16;
-  const json spec = {
-      {"name", "panel"},
-      {"materials", {{"pmma", {{"type", "dielectric"}, {"ior", 1.49}}}}},
-      {"geometry",
-       {{{"id", "panel"},
-         {"type", "perforated_solid_guide"},
-         {"material", "pmma"},
-         {"width", 40},
-         {"thickness", 3},
-         {"length", 100},
-         {"holes",
-          {{"diameter", 0.8},
-           {"depth", 1},
-           {"segments", seg},
-           {"rows", rows},
-           {"row_pitch", 3.5},
-           {"distribution", "linear"},
-           {"count", columns},
-           {"start", 5},
-           {"end", 95}}}}}},
-      {"sources",
-       {{{"type", "lambertian_disc"},
-         {"flux_lm", 1},
-         {"center", {0, 0, -0.2}},
-         {"normal", {0, 0, 1}},
-         {"radius", 1}}}},
-      {"solver", {{"method", "forward"}, {"photons", 1000}}}};
+  const json spec = {{"name", "panel"},
+                     {"materials", {{"pmma", {{"type", "dielectric"}, {"ior", 1.49}}}}},
+                     {"geometry",
+                      {{{"id", "panel"},
+                        {"type", "perforated_solid_guide"},
+                        {"material", "pmma"},
+                        {"width", 40},
+                        {"thickness", 3},
+                        {"length", 100},
+                        {"holes",
+                         {{"diameter", 0.8},
+                          {"depth", 1},
+                          {"segments", seg},
+                          {"rows", rows},
+                          {"row_pitch", 3.5},
+                          {"distribution", "linear"},
+                          {"count", columns},
+                          {"start", 5},
+                          {"end", 95}}}}}},
+                     {"sources",
+                      {{{"type", "lambertian_disc"},
+                        {"flux_lm", 1},
+                        {"center", {0, 0, -0.2}},
+                        {"normal", {0, 0, 1}},
+                        {"radius", 1}}}},
+                     {"solver", {{"method", "forward"}, {"photons", 1000}}}};
   const design d = load_design_from_text(spec.dump(), "panel.json", ".");
   const triangle_mesh& m = d.scn->objects().at(0).mesh;
   EXPECT_FALSE(check_closed(m));
