@@ -9,6 +9,44 @@
 
 namespace lg {
 
+namespace {
+
+// Detector memory: every cell and pixel holds estimates, and the photon tracers keep one
+// counter per cell and batch in each worker thread. Both are capped so that a typo in "cells"
+// or "batches" is an error naming the detector, not an allocation of tens of gigabytes.
+constexpr uint64_t max_cells = 4096ull * 4096ull;  // all detectors and cameras together
+constexpr uint64_t max_batch_counters = 1ull << 26;  // 512 MiB of counters per thread
+
+void check_detector_budget(const spec_node& root, const solver_settings& s) {
+  if (!root.has("detectors")) return;
+  const json& list = root.value()["detectors"];
+  uint64_t cells = 0, tallied = 0;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const json& e = list[i];
+    const char* key = e.contains("cells") ? "cells" : e.contains("pixels") ? "pixels" : nullptr;
+    if (!key) continue;
+    // Read and range-checked by the detector reader already.
+    const uint64_t n = e[key][0].get<uint64_t>() * e[key][1].get<uint64_t>();
+    cells += n;
+    if (std::string(key) == "cells" && s.method != solver_method::path) tallied += n;
+    const std::string at = "/detectors/" + std::to_string(i) + "/" + key;
+    if (cells > max_cells)
+      throw spec_error(root.context().file, at,
+                       "the detectors and cameras hold " + std::to_string(cells) +
+                           " cells and pixels up to here (at most " + std::to_string(max_cells) +
+                           " in all)");
+    if (tallied * uint64_t(s.batches) > max_batch_counters)
+      throw spec_error(root.context().file, at,
+                       std::to_string(tallied) + " detector cells x " + std::to_string(s.batches) +
+                           " batches need " + std::to_string(tallied * uint64_t(s.batches) / 131072) +
+                           " MiB of counters per thread (at most " +
+                           std::to_string(max_batch_counters / 131072) +
+                           "): use fewer cells or batches");
+  }
+}
+
+}  // namespace
+
 design load_design(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw spec_error(path + ": cannot open the spec file");
@@ -127,6 +165,7 @@ design load_design_from_text(const std::string& text, const std::string& file,
   if (s.method == solver_method::forward && !d.scn->cameras().empty())
     root.fail_key("detectors", "luminance cameras need method 'sppm' or 'path'");
 
+  check_detector_budget(root, s);
   d.variants = read_variants(root);
   report_unknown_keys(*ctx);
   d.scn->commit();

@@ -9,6 +9,7 @@
 // the entry's id, the others "<id>.<part>".
 #pragma once
 
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -62,6 +63,20 @@ class settings_error : public std::invalid_argument {
       : std::invalid_argument(message), key(std::move(key)) {}
   std::string key;
 };
+
+// At most this many triangles per generated mesh, so that a typo (a tiny pitch or step, huge
+// counts) is an error instead of an allocation of gigabytes: 2e7 triangles are about 1 GB with
+// the scene's BVH, far above any real light guide (the bundled examples use < 1e5).
+constexpr double max_generated_triangles = 2e7;
+// Throws settings_error(key, ...) when the estimated triangle count exceeds the budget.
+inline void check_triangle_budget(const std::string& key, double triangles) {
+  if (!(triangles <= max_generated_triangles)) {
+    char b[160];
+    std::snprintf(b, sizeof b, "would make about %.3g triangles (at most %.3g): use fewer segments "
+                  "or a coarser step", triangles, max_generated_triangles);
+    throw settings_error(key, b);
+  }
+}
 
 // A position and orthonormal frame: z along the guide axis, y the cross-section's "up".
 inline json json_vec3(const vec3& v) {

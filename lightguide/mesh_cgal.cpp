@@ -68,6 +68,61 @@ std::string describe(const char* which, const surface_mesh& m) {
 
 }  // namespace
 
+std::optional<std::string> check_solid_mesh(const triangle_mesh& m) {
+  for (size_t i = 0; i < m.positions.size(); ++i)
+    if (!m.positions[i].allFinite()) return "vertex " + std::to_string(i) + ": not finite";
+  // Indices, zero-area faces, open and non-manifold edges, orientation (core, cheap).
+  if (auto err = check_closed(m)) return err;
+  // Vertices: a closed edge-manifold mesh may still pinch at a vertex (two fans of faces
+  // meeting there), which the halfedge structure cannot hold. Walk the fan of each vertex's
+  // first face across its edges; fewer faces than meet at the vertex means a second fan.
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> face_of_edge;  // directed edge -> face
+  std::vector<uint32_t> incident(m.positions.size(), 0), first(m.positions.size(), 0);
+  for (uint32_t f = 0; f < m.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = m.triangles[f][k];
+      face_of_edge[{v, m.triangles[f][(k + 1) % 3]}] = f;
+      if (incident[v]++ == 0) first[v] = f;
+    }
+  for (uint32_t v = 0; v < m.positions.size(); ++v) {
+    if (incident[v] == 0) continue;
+    uint32_t f = first[v], fan = 0;
+    do {
+      const auto& t = m.triangles[f];
+      const int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+      f = face_of_edge.at({t[(k + 1) % 3], v});  // exists: check_closed found every reverse
+      ++fan;
+    } while (f != first[v] && fan <= incident[v]);
+    if (fan != incident[v])
+      return "face " + std::to_string(first[v]) + ": non-manifold vertex " + std::to_string(v) +
+             " (" + std::to_string(incident[v]) + " faces meet there, " + std::to_string(fan) +
+             " of them around this face; the surface touches itself)";
+  }
+  surface_mesh sm;
+  std::vector<surface_mesh::Vertex_index> v;
+  v.reserve(m.positions.size());
+  for (const vec3& p : m.positions) v.push_back(sm.add_vertex(kernel::Point_3(p.x(), p.y(), p.z())));
+  for (size_t f = 0; f < m.triangles.size(); ++f) {
+    const auto& t = m.triangles[f];
+    if (sm.add_face(v[t[0]], v[t[1]], v[t[2]]) == surface_mesh::null_face())
+      return "face " + std::to_string(f) + ": CGAL cannot add it to a halfedge mesh";
+  }
+  // Faces were added in order, so CGAL's face index is the triangle index.
+  std::vector<std::pair<face_index, face_index>> pairs;
+  pmp::self_intersections(sm, std::back_inserter(pairs));
+  if (!pairs.empty()) {
+    auto first = pairs.front();
+    for (auto [a, b] : pairs) {
+      if (a > b) std::swap(a, b);
+      if (first.first > first.second) std::swap(first.first, first.second);
+      if (std::make_pair(a, b) < first) first = {a, b};
+    }
+    return "face " + std::to_string(first.first.idx()) + ": self-intersects face " +
+           std::to_string(first.second.idx());
+  }
+  return std::nullopt;
+}
+
 cgal_mesh_report cgal_inspect(const triangle_mesh& m) {
   cgal_mesh_report r;
   surface_mesh sm;

@@ -26,6 +26,12 @@ struct cgal_mesh_report {
 // CGAL's view of a mesh: manifoldness, closure, does_self_intersect, volume and area.
 cgal_mesh_report cgal_inspect(const triangle_mesh& m);
 
+// Checks a mesh meant to bound a solid, first problem only, as "face F: what is wrong": vertex
+// coordinates not finite, a degenerate (zero-area) face, a boundary edge (open), an edge or
+// vertex where the surface is not a 2-manifold, a face intersecting another ("face 17:
+// self-intersects face 203"). Returns nothing for a valid solid boundary.
+std::optional<std::string> check_solid_mesh(const triangle_mesh& m);
+
 // a minus b by corefinement (Polygon_mesh_processing::corefine_and_compute_difference). Both
 // must be closed, free of self-intersections and bound a volume. Face roles survive: faces of
 // a keep their role, faces from b's boundary keep b's role (roles merged by name). Throws

@@ -1,4 +1,5 @@
-// Reading and writing triangle meshes (STL ASCII/binary, OBJ, PLY, OFF) through CGAL's IO.
+// Reading and writing triangle meshes: STL (ASCII and binary, our reader), OBJ, PLY and OFF
+// (CGAL's IO).
 #pragma once
 
 #include <stdexcept>
@@ -15,7 +16,8 @@ class mesh_io_error : public std::runtime_error {
 };
 
 // Polygons are fan-triangulated; duplicate points (STL stores each triangle's own) are merged.
-// Throws mesh_io_error naming the file on failure.
+// Throws mesh_io_error naming the file on failure, including non-finite vertices (index as in
+// the file) and faces referring to missing vertices.
 triangle_mesh read_mesh_file(const std::string& path);
 // Writes one group per (non-empty) role for OBJ; PLY and STL get plain triangles.
 void write_mesh_file(const std::string& path, const triangle_mesh& m);

@@ -14,7 +14,9 @@
 //   disc       center (vec3, mm); normal (vec3); radius (mm, > 0); segments (int, 64)
 //   sphere     center (vec3, mm); radius (mm, > 0); segments (int, 48, [8, 100000]) around,
 //              half as many rings
-//   mesh       file (string, relative to the spec); scale (number, 1)
+//   mesh       file (string, relative to the spec); scale (number, 1). With a dielectric the
+//              mesh must bound a solid: finite, no zero-area faces, closed, 2-manifold and free
+//              of self-intersections (check_solid_mesh); errors name the file and the face.
 // Generators (keys at the top of lightguide/generators/*.cpp): hollow_mirror_tube,
 // prism_film_pipe, perforated_solid_guide, parabolic_reflector.
 #include <cmath>
@@ -23,6 +25,7 @@
 
 #include "core/shapes.h"
 #include "lightguide/generators.h"
+#include "lightguide/mesh_cgal.h"
 #include "lightguide/mesh_io.h"
 #include "lightguide/spec_build.h"
 
@@ -77,6 +80,10 @@ const std::vector<std::pair<std::string, shape_factory>>& shape_factories() {
          const vec3 c = n.vector3("center");
          const double r = n.number_in("radius", std::nullopt, 0.0, HUGE_VAL, true);
          const int seg = int(n.integer_in("segments", 48, 8, 100000));
+         // seg around, seg / 2 rings, two triangles each.
+         if (double(seg) * seg > max_generated_triangles)
+           n.fail_key("segments", "makes " + std::to_string(int64_t(seg) * seg) +
+                                      " triangles (at most 2e7): use at most 4472 segments");
          return make_sphere(c, r, seg);
        }},
       {"mesh",
@@ -158,6 +165,10 @@ void read_geometry_entry(const spec_node& entry, build_state& st) {
   }
   if (obj.medium >= 0 && (type == "rectangle" || type == "disc"))
     entry.fail_key("material", "a dielectric fills a closed solid; a " + type + " is an open surface");
+  // A mesh file filling a solid: the full check (self-intersections too) names the face.
+  if (obj.medium >= 0 && type == "mesh")
+    if (auto err = check_solid_mesh(obj.mesh))
+      entry.fail_key("file", entry.value()["file"].get<std::string>() + ": " + *err);
   try {
     st.scn.add_object(std::move(obj));
   } catch (const std::invalid_argument& e) {

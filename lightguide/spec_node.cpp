@@ -1,5 +1,6 @@
 #include "lightguide/spec_node.h"
 
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
@@ -35,34 +36,67 @@ std::string json_type_name(const json& v) {
   }
 }
 
+namespace {
+
+// "FILE:LINE:COLUMN: reason", the line (at most 100 characters around the column) and a caret
+// under the column (Tungsten's habit). byte is 0-based.
+std::string located_message(const std::string& text, const std::string& file, size_t byte,
+                            const std::string& reason) {
+  byte = std::min(byte, text.size());
+  size_t line = 1, line_start = 0;
+  for (size_t i = 0; i < byte; ++i)
+    if (text[i] == '\n') ++line, line_start = i + 1;
+  const size_t line_end = std::min(text.find('\n', line_start), text.size());
+  const size_t column = byte - line_start + 1;
+  size_t from = line_start, to = line_end;
+  if (to - from > 100) {
+    from = column - 1 >= 50 ? byte - 50 : line_start;
+    to = std::min(line_end, from + 100);
+  }
+  std::ostringstream msg;
+  msg << file << ":" << line << ":" << column << ": " << reason << "\n  "
+      << text.substr(from, to - from) << "\n  " << std::string(byte - from, ' ') << "^";
+  return msg.str();
+}
+
+// Where nlohmann's number overflow happened (its out_of_range error has no position): the
+// first occurrence of the token that is a whole number token in the text.
+size_t find_number_token(const std::string& text, const std::string& token) {
+  const auto is_number_char = [](char c) {
+    return std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.' ||
+           c == 'e' || c == 'E';
+  };
+  for (size_t at = text.find(token); at != std::string::npos; at = text.find(token, at + 1)) {
+    const bool starts = at == 0 || !is_number_char(text[at - 1]);
+    const bool ends = at + token.size() == text.size() || !is_number_char(text[at + token.size()]);
+    if (starts && ends) return at;
+  }
+  return text.size();
+}
+
+}  // namespace
+
 json parse_spec_text(const std::string& text, const std::string& file) {
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
-    // nlohmann reports a byte offset (1-based, at or just past the problem): turn it into
-    // line, column and the offending line with a caret (Tungsten's habit).
-    const size_t byte = std::min<size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    size_t line = 1, line_start = 0;
-    for (size_t i = 0; i < byte && i < text.size(); ++i)
-      if (text[i] == '\n') ++line, line_start = i + 1;
-    const size_t line_end = std::min(text.find('\n', line_start), text.size());
-    const size_t column = byte - line_start + 1;
+    // nlohmann reports a byte offset (1-based, at or just past the problem).
     std::string what = e.what();
     const auto colon = what.find("error");
     std::string reason = what;
     if (auto p = what.find(": ", colon == std::string::npos ? 0 : colon); p != std::string::npos)
       reason = what.substr(p + 2);
-    // Show at most 100 characters of the line around the column.
-    size_t from = line_start, to = line_end;
-    if (to - from > 100) {
-      from = std::max(line_start, line_start + column - 1 >= 50 + line_start ? line_start + column - 1 - 50 : line_start);
-      to = std::min(line_end, from + 100);
-    }
-    std::ostringstream msg;
-    msg << file << ":" << line << ":" << column << ": malformed JSON: " << reason << "\n  "
-        << text.substr(from, to - from) << "\n  "
-        << std::string(line_start + column - 1 - from, ' ') << "^";
-    throw spec_error(msg.str());
+    throw spec_error(
+        located_message(text, file, e.byte > 0 ? e.byte - 1 : 0, "malformed JSON: " + reason));
+  } catch (const json::out_of_range& e) {
+    // 406: a number beyond the double range, e.g. 1e400 ("number overflow parsing '1e400'").
+    const std::string what = e.what();
+    const size_t open = what.find('\''), close = what.rfind('\'');
+    if (e.id != 406 || open == std::string::npos || close <= open) throw spec_error(file + ": " + what);
+    const std::string token = what.substr(open + 1, close - open - 1);
+    throw spec_error(located_message(text, file, find_number_token(text, token),
+                                     "number out of range: " + token +
+                                         " (numbers must be finite doubles)"));
   }
 }
 
@@ -155,8 +189,12 @@ int64_t spec_node::integer_in(const std::string& key, std::optional<int64_t> fal
     const json& j = (*value_)[key];
     if (j.is_number_float()) {
       const double d = j.get<double>();
-      if (!std::isfinite(d) || d != std::floor(d) || std::abs(d) > 9e15)
+      if (!std::isfinite(d) || d != std::floor(d))
         fail_key(key, "must be an integer, got " + show(j));
+      // Beyond 2^53 a double is no exact integer; such values are out of every range used.
+      if (std::abs(d) > 9e15)
+        fail_key(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                          show(j));
       v = int64_t(d);
     } else if (j.is_number_unsigned()) {
       const uint64_t u = j.get<uint64_t>();

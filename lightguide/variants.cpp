@@ -97,8 +97,10 @@ std::vector<variant> read_variants(const spec_node& root) {
     }
     // Every combination: the first axis varies slowest.
     size_t total = 1;
-    for (const auto& a : axes) total *= a.values.size();
-    if (total > 10000) s.fail("makes " + std::to_string(total) + " variants (at most 10000)");
+    for (const auto& a : axes) {
+      total *= a.values.size();  // at most 10000 x 10000: checked before it could overflow
+      if (total > 10000) s.fail("makes more than 10000 variants");
+    }
     for (size_t k = 0; k < total; ++k) {
       variant v;
       size_t rest = k;

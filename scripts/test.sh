@@ -1,7 +1,20 @@
 #!/usr/bin/env bash
-# Builds lightguide with its tests and runs the whole suite through CTest.
+# Builds lightguide with its tests and runs the whole suite through CTest; then, when clang is
+# installed, builds the libFuzzer targets in build-libfuzzer/ (clang, ASan+UBSan) and runs each
+# for a short time on its seeds plus once over the kept crash inputs (ctest -L fuzz).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh -DLIGHTGUIDE_BUILD_TESTS=ON
-cd build
-ctest --output-on-failure -j"$(nproc)" --timeout 900
+(cd build && ctest --output-on-failure -j"$(nproc)" --timeout 900)
+
+if command -v clang++ > /dev/null; then
+  cmake -S . -B build-libfuzzer -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DLIGHTGUIDE_BUILD_FUZZ=ON -DLIGHTGUIDE_BUILD_TESTS=OFF -DLIGHTGUIDE_BUILD_BENCH=OFF \
+    > build-libfuzzer.log 2>&1 || { cat build-libfuzzer.log; exit 1; }
+  cmake --build build-libfuzzer -j"$(nproc)" --target fuzz_spec_loader fuzz_stl_reader \
+    fuzz_obj_reader >> build-libfuzzer.log 2>&1 || { tail -n 80 build-libfuzzer.log; exit 1; }
+  # One at a time: each fuzzer uses a core, and the smoke time is wall-clock.
+  (cd build-libfuzzer && ctest --output-on-failure -L fuzz -j1)
+else
+  echo "clang++ not found: fuzz smoke tests skipped"
+fi

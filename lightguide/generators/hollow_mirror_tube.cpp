@@ -106,6 +106,12 @@ void hollow_tube_settings::check() const {
     throw settings_error("/bend_step_deg", "must be in (0, 45]");
   if (std::abs(up.normalized().dot(axis.normalized())) > 1.0 - 1e-9)
     throw settings_error("/up", "must not be parallel to axis");
+  // Rings: one per straight step, bend angle / bend step per bend; 2 triangles per side each.
+  double rings = 0.0;
+  for (const tube_path_step& st : path)
+    rings += st.straight > 0.0 ? 1.0 : std::ceil(st.bend_angle_deg / bend_step_deg);
+  check_triangle_budget(rectangular ? "/bend_step_deg" : "/segments",
+                        rings * 2.0 * (rectangular ? 4 : segments));
   for (size_t i = 0; i < path.size(); ++i) {
     const tube_path_step& st = path[i];
     const std::string at = "/path/" + std::to_string(i);

@@ -38,6 +38,7 @@ void parabolic_settings::check() const {
     throw settings_error("/inner_radius", "must be in [0, aperture_radius)");
   if (segments < 8) throw settings_error("/segments", "must be at least 8");
   if (rings < 1) throw settings_error("/rings", "must be at least 1");
+  check_triangle_budget("/rings", 2.0 * double(segments) * double(rings));
   if (std::abs(up.normalized().dot(axis.normalized())) > 1.0 - 1e-9)
     throw settings_error("/up", "must not be parallel to axis");
 }

@@ -65,7 +65,9 @@ triangle_mesh make_strip(const guide_frame& f, double r, double a0, double span,
 
 int prism_pipe_settings::prism_count() const {
   if (prisms > 0) return prisms;
-  return std::max(8, int(std::lround(2.0 * pi * valley_radius() / pitch)));
+  // Clamped before the conversion: check() rejects counts this large by the triangle budget.
+  const double n = std::round(2.0 * pi * valley_radius() / pitch);
+  return n < 8.0 ? 8 : n > 1e9 ? 1'000'000'000 : int(n);
 }
 
 double prism_pipe_settings::apex_radius() const {
@@ -91,6 +93,9 @@ void prism_pipe_settings::check() const {
   if (prism_count() < 8)
     throw settings_error(prisms > 0 ? "/prisms" : "/pitch", "fewer than 8 prisms");
   if (length_segments < 1) throw settings_error("/length_segments", "must be at least 1");
+  // Two facets per prism, two triangles each per length segment, plus the inner face.
+  check_triangle_budget(prisms > 0 ? "/prisms" : "/pitch",
+                        6.0 * double(prism_count()) * double(length_segments));
   if (end_mirror && !(end_mirror->gap > 0.0))
     throw settings_error("/end_mirror/gap", "must be > 0");
   if (extractor) {

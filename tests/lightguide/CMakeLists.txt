@@ -7,8 +7,13 @@ add_executable(lightguide_tests
   parabolic_collimation_test.cpp
   perforated_extraction_test.cpp
   prism_pipe_acceptance_test.cpp
+  robustness_test.cpp
+  fuzz_regressions_test.cpp
 )
 target_include_directories(lightguide_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lightguide_tests PRIVATE lightguide_spec GTest::gtest_main)
+target_compile_definitions(lightguide_tests PRIVATE
+  LIGHTGUIDE_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions"
+  LIGHTGUIDE_FUZZ_MESH_DIR="${PROJECT_SOURCE_DIR}/fuzz/corpus")
 target_compile_options(lightguide_tests PRIVATE -Wno-array-bounds)
 gtest_discover_tests(lightguide_tests DISCOVERY_TIMEOUT 60)

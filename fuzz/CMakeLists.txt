@@ -1,0 +1,47 @@
+# libFuzzer targets (configure with clang++ and -DLIGHTGUIDE_BUILD_FUZZ=ON; the top-level
+# CMakeLists instruments every library with -fsanitize=fuzzer-no-link,address,undefined).
+#   fuzz_spec_loader  JSON text -> load_design_from_text (seeds: examples/, corpus/spec/)
+#   fuzz_stl_reader   bytes as a .stl file (ASCII or binary) -> read_mesh_file + solid checks
+#   fuzz_obj_reader   bytes as a .obj file -> read_mesh_file + solid checks
+# CTest runs each for a short smoke time on its seeds (LIGHTGUIDE_FUZZ_SMOKE_SECONDS) and once
+# over the crash regressions in tests/lightguide/fuzz_regressions/.
+set(LIGHTGUIDE_FUZZ_SMOKE_SECONDS 20 CACHE STRING "Seconds each fuzzer runs under CTest")
+
+set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+set(regressions ${PROJECT_SOURCE_DIR}/tests/lightguide/fuzz_regressions)
+
+add_executable(fuzz_spec_loader spec_loader_fuzzer.cpp)
+target_compile_definitions(fuzz_spec_loader PRIVATE LIGHTGUIDE_FUZZ_MESH_DIR="${corpus}")
+target_link_libraries(fuzz_spec_loader PRIVATE lightguide_spec)
+
+foreach(ext stl obj)
+  add_executable(fuzz_${ext}_reader mesh_reader_fuzzer.cpp)
+  target_compile_definitions(fuzz_${ext}_reader PRIVATE LIGHTGUIDE_FUZZ_MESH_EXT="${ext}")
+  target_link_libraries(fuzz_${ext}_reader PRIVATE lightguide_spec)
+endforeach()
+
+set(seeds_fuzz_spec_loader ${PROJECT_SOURCE_DIR}/examples ${corpus}/spec)
+set(seeds_fuzz_stl_reader ${corpus}/stl)
+set(seeds_fuzz_obj_reader ${corpus}/obj)
+set(fuzz_options -rss_limit_mb=2048 -timeout=10)
+foreach(target fuzz_spec_loader fuzz_stl_reader fuzz_obj_reader)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  # New inputs go to a scratch corpus in the build tree (the first directory), never the seeds.
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/${target}_corpus)
+  file(MAKE_DIRECTORY ${scratch})
+  add_test(NAME ${target}_smoke
+           COMMAND ${target} ${fuzz_options} -max_total_time=${LIGHTGUIDE_FUZZ_SMOKE_SECONDS}
+                   -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${target}- ${scratch}
+                   ${seeds_${target}})
+  set_tests_properties(${target}_smoke PROPERTIES TIMEOUT 300 LABELS fuzz)
+endforeach()
+
+# Every kept crash input, replayed once (-runs=0 runs the given corpora and stops).
+add_test(NAME fuzz_spec_loader_regressions
+         COMMAND fuzz_spec_loader ${fuzz_options} -runs=0 ${regressions}/spec)
+add_test(NAME fuzz_stl_reader_regressions
+         COMMAND fuzz_stl_reader ${fuzz_options} -runs=0 ${regressions}/stl)
+add_test(NAME fuzz_obj_reader_regressions
+         COMMAND fuzz_obj_reader ${fuzz_options} -runs=0 ${regressions}/obj)
+set_tests_properties(fuzz_spec_loader_regressions fuzz_stl_reader_regressions
+                     fuzz_obj_reader_regressions PROPERTIES TIMEOUT 300 LABELS fuzz)
