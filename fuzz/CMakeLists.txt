@@ -1,6 +1,7 @@
 # libFuzzer targets (configure with clang++ and -DLIGHTGUIDE_BUILD_FUZZ=ON; the top-level
 # CMakeLists instruments every library with -fsanitize=fuzzer-no-link,address,undefined).
-#   fuzz_spec_loader  JSON text -> load_design_from_text (seeds: examples/, corpus/spec/)
+#   fuzz_spec_loader  JSON text -> load_design_from_text (seeds: examples/, corpus/spec/;
+#                     spec.dict: the spec's keys and names)
 #   fuzz_stl_reader   bytes as a .stl file (ASCII or binary) -> read_mesh_file + solid checks
 #   fuzz_obj_reader   bytes as a .obj file -> read_mesh_file + solid checks
 # CTest runs each for a short smoke time on its seeds (LIGHTGUIDE_FUZZ_SMOKE_SECONDS) and once
@@ -23,6 +24,10 @@ endforeach()
 set(seeds_fuzz_spec_loader ${PROJECT_SOURCE_DIR}/examples ${corpus}/spec)
 set(seeds_fuzz_stl_reader ${corpus}/stl)
 set(seeds_fuzz_obj_reader ${corpus}/obj)
+# Mutation tokens: the spec's keys and names (from the readers' key strings), STL and OBJ words.
+set(dict_fuzz_spec_loader -dict=${CMAKE_CURRENT_SOURCE_DIR}/spec.dict)
+set(dict_fuzz_stl_reader -dict=${CMAKE_CURRENT_SOURCE_DIR}/stl.dict)
+set(dict_fuzz_obj_reader -dict=${CMAKE_CURRENT_SOURCE_DIR}/obj.dict)
 set(fuzz_options -rss_limit_mb=2048 -timeout=10)
 foreach(target fuzz_spec_loader fuzz_stl_reader fuzz_obj_reader)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
@@ -30,7 +35,8 @@ foreach(target fuzz_spec_loader fuzz_stl_reader fuzz_obj_reader)
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/${target}_corpus)
   file(MAKE_DIRECTORY ${scratch})
   add_test(NAME ${target}_smoke
-           COMMAND ${target} ${fuzz_options} -max_total_time=${LIGHTGUIDE_FUZZ_SMOKE_SECONDS}
+           COMMAND ${target} ${fuzz_options} ${dict_${target}}
+                   -max_total_time=${LIGHTGUIDE_FUZZ_SMOKE_SECONDS}
                    -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${target}- ${scratch}
                    ${seeds_${target}})
   set_tests_properties(${target}_smoke PROPERTIES TIMEOUT 300 LABELS fuzz)

@@ -107,7 +107,8 @@ triangle_mesh read_mesh_file(const std::string& path) {
   for (size_t i = 0; i < points.size(); ++i)
     if (!std::isfinite(points[i].x()) || !std::isfinite(points[i].y()) || !std::isfinite(points[i].z()))
       throw mesh_io_error(path + ": vertex " + std::to_string(i) + " is not finite");
-  // Faces too: the readers pass indices through unchecked and the merge would follow them.
+  // Faces too, before the merge indexes with them: CGAL's OBJ reader lets index 0 and one past
+  // the last vertex through.
   for (size_t f = 0; f < polygons.size(); ++f) {
     if (polygons[f].size() < 3)
       throw mesh_io_error(path + ": face " + std::to_string(f) + " has fewer than 3 vertices");

@@ -1,6 +1,6 @@
-// Every input in fuzz_regressions/ (crashes, hangs and misreadings found by the fuzzers in
-// fuzz/ or by reading the code) loads to a valid result or fails with a clean error carrying a
-// message: spec_error for specs, mesh_io_error for meshes. A crash fails the whole binary.
+// Every input in fuzz_regressions/ (inputs the loader or the readers once mishandled; see its
+// README.md) loads to a valid result or fails with a clean error carrying a message: spec_error
+// naming the spec for specs, mesh_io_error naming the file for meshes. A crash fails the binary.
 #include <gtest/gtest.h>
 
 #include <filesystem>
