@@ -5,7 +5,7 @@
 #   fuzz_stl_reader   bytes as a .stl file (ASCII or binary) -> read_mesh_file + solid checks
 #   fuzz_obj_reader   bytes as a .obj file -> read_mesh_file + solid checks
 # CTest runs each for a short smoke time on its seeds (LIGHTGUIDE_FUZZ_SMOKE_SECONDS) and once
-# over the crash regressions in tests/lightguide/fuzz_regressions/.
+# over the kept regression inputs in tests/lightguide/fuzz_regressions/.
 set(LIGHTGUIDE_FUZZ_SMOKE_SECONDS 20 CACHE STRING "Seconds each fuzzer runs under CTest")
 
 set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
@@ -42,7 +42,7 @@ foreach(target fuzz_spec_loader fuzz_stl_reader fuzz_obj_reader)
   set_tests_properties(${target}_smoke PROPERTIES TIMEOUT 300 LABELS fuzz)
 endforeach()
 
-# Every kept crash input, replayed once (-runs=0 runs the given corpora and stops).
+# Every kept regression input, replayed once (-runs=0 runs the given corpora and stops).
 add_test(NAME fuzz_spec_loader_regressions
          COMMAND fuzz_spec_loader ${fuzz_options} -runs=0 ${regressions}/spec)
 add_test(NAME fuzz_stl_reader_regressions
