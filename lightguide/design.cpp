@@ -14,7 +14,7 @@ namespace {
 // Detector memory: every cell and pixel holds estimates, and the photon tracers keep one
 // counter per cell and batch in each worker thread. Both are capped so that a typo in "cells"
 // or "batches" is an error naming the detector, not an allocation of tens of gigabytes.
-constexpr uint64_t max_cells = 4096ull * 4096ull;  // all detectors and cameras together
+constexpr uint64_t max_cells = 4096ull * 4096ull;    // all detectors and cameras together
 constexpr uint64_t max_batch_counters = 1ull << 26;  // 512 MiB of counters per thread
 
 void check_detector_budget(const spec_node& root, const solver_settings& s) {
@@ -36,12 +36,12 @@ void check_detector_budget(const spec_node& root, const solver_settings& s) {
                            " cells and pixels up to here (at most " + std::to_string(max_cells) +
                            " in all)");
     if (tallied * uint64_t(s.batches) > max_batch_counters)
-      throw spec_error(root.context().file, at,
-                       std::to_string(tallied) + " detector cells x " + std::to_string(s.batches) +
-                           " batches need " + std::to_string(tallied * uint64_t(s.batches) / 131072) +
-                           " MiB of counters per thread (at most " +
-                           std::to_string(max_batch_counters / 131072) +
-                           "): use fewer cells or batches");
+      throw spec_error(
+          root.context().file, at,
+          std::to_string(tallied) + " detector cells x " + std::to_string(s.batches) +
+              " batches need " + std::to_string(tallied * uint64_t(s.batches) / 131072) +
+              " MiB of counters per thread (at most " +
+              std::to_string(max_batch_counters / 131072) + "): use fewer cells or batches");
   }
 }
 

@@ -72,8 +72,10 @@ constexpr double max_generated_triangles = 2e7;
 inline void check_triangle_budget(const std::string& key, double triangles) {
   if (!(triangles <= max_generated_triangles)) {
     char b[160];
-    std::snprintf(b, sizeof b, "would make about %.3g triangles (at most %.3g): use fewer segments "
-                  "or a coarser step", triangles, max_generated_triangles);
+    std::snprintf(b, sizeof b,
+                  "would make about %.3g triangles (at most %.3g): use fewer segments "
+                  "or a coarser step",
+                  triangles, max_generated_triangles);
     throw settings_error(key, b);
   }
 }

@@ -101,7 +101,8 @@ std::optional<std::string> check_solid_mesh(const triangle_mesh& m) {
   surface_mesh sm;
   std::vector<surface_mesh::Vertex_index> v;
   v.reserve(m.positions.size());
-  for (const vec3& p : m.positions) v.push_back(sm.add_vertex(kernel::Point_3(p.x(), p.y(), p.z())));
+  for (const vec3& p : m.positions)
+    v.push_back(sm.add_vertex(kernel::Point_3(p.x(), p.y(), p.z())));
   for (size_t f = 0; f < m.triangles.size(); ++f) {
     const auto& t = m.triangles[f];
     if (sm.add_face(v[t[0]], v[t[1]], v[t[2]]) == surface_mesh::null_face())

@@ -72,12 +72,16 @@ void read_stl(const std::string& path, point_list& points, polygon_list& polygon
       int vertices = 0;
       while (text >> word && word != "endfacet") {
         if (word != "vertex") continue;  // normal, outer loop, endloop
-        if (++vertices > 3) throw mesh_io_error(path + ": facet " + std::to_string(f) + " has more than 3 vertices");
+        if (++vertices > 3)
+          throw mesh_io_error(path + ": facet " + std::to_string(f) + " has more than 3 vertices");
         const double x = number(f), y = number(f), z = number(f);
         points.emplace_back(x, y, z);
       }
-      if (word != "endfacet") throw mesh_io_error(path + ": facet " + std::to_string(f) + " has no endfacet");
-      if (vertices != 3) throw mesh_io_error(path + ": facet " + std::to_string(f) + " has " + std::to_string(vertices) + " vertices, not 3");
+      if (word != "endfacet")
+        throw mesh_io_error(path + ": facet " + std::to_string(f) + " has no endfacet");
+      if (vertices != 3)
+        throw mesh_io_error(path + ": facet " + std::to_string(f) + " has " +
+                            std::to_string(vertices) + " vertices, not 3");
       polygons.push_back({points.size() - 3, points.size() - 2, points.size() - 1});
     }
   }
@@ -101,11 +105,13 @@ triangle_mesh read_mesh_file(const std::string& path) {
     } catch (const std::exception& e) {
       throw mesh_io_error(path + ": cannot read mesh: " + e.what());
     }
-    if (!ok) throw mesh_io_error(path + ": cannot read mesh (unsupported format or malformed file)");
+    if (!ok)
+      throw mesh_io_error(path + ": cannot read mesh (unsupported format or malformed file)");
   }
   // Before merging: NaN breaks the ordering the merge sorts points by. Indices as in the file.
   for (size_t i = 0; i < points.size(); ++i)
-    if (!std::isfinite(points[i].x()) || !std::isfinite(points[i].y()) || !std::isfinite(points[i].z()))
+    if (!std::isfinite(points[i].x()) || !std::isfinite(points[i].y()) ||
+        !std::isfinite(points[i].z()))
       throw mesh_io_error(path + ": vertex " + std::to_string(i) + " is not finite");
   // Faces too, before the merge indexes with them: CGAL's OBJ reader lets index 0 and one past
   // the last vertex through.

@@ -92,11 +92,12 @@ json parse_spec_text(const std::string& text, const std::string& file) {
     // 406: a number beyond the double range, e.g. 1e400 ("number overflow parsing '1e400'").
     const std::string what = e.what();
     const size_t open = what.find('\''), close = what.rfind('\'');
-    if (e.id != 406 || open == std::string::npos || close <= open) throw spec_error(file + ": " + what);
+    if (e.id != 406 || open == std::string::npos || close <= open)
+      throw spec_error(file + ": " + what);
     const std::string token = what.substr(open + 1, close - open - 1);
-    throw spec_error(located_message(text, file, find_number_token(text, token),
-                                     "number out of range: " + token +
-                                         " (numbers must be finite doubles)"));
+    throw spec_error(
+        located_message(text, file, find_number_token(text, token),
+                        "number out of range: " + token + " (numbers must be finite doubles)"));
   }
 }
 
