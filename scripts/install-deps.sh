@@ -3,6 +3,7 @@
 set -euo pipefail
 packages=(cmake g++ make libembree-dev libcgal-dev libeigen3-dev nlohmann-json3-dev
           libopenexr-dev libtbb-dev libgtest-dev libgmock-dev libcli11-dev libbenchmark-dev
+          clang libclang-rt-14-dev  # libFuzzer targets (fuzz/)
           time)  # time: /usr/bin/time -v for scripts/scale-check.sh
 missing=()
 for p in "${packages[@]}"; do
