@@ -12,7 +12,7 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 double ratio(double a, double b) { return b > 0.0 ? a / b : nan; }
 
-// Standard error of replicates: jackknife (scale (B-1)/B) or bootstrap (scale 1/(R-1)).
+// Standard error of bootstrap replicates: sqrt(scale * sum of squared deviations).
 double spread(const std::vector<double>& x, double scale) {
   if (x.size() < 2) return 0.0;
   double mean = 0.0;
@@ -21,6 +21,47 @@ double spread(const std::vector<double>& x, double scale) {
   double ss = 0.0;
   for (double v : x) ss += (v - mean) * (v - mean);
   return std::sqrt(ss * scale);
+}
+
+constexpr int split_partitions = 64;
+
+// Mean over random partitions of the batches into g equal groups of per = floor(B / g) batches
+// (a remainder left out) of the groups' sample variance of each metric times per / B: an
+// estimate of Var(metric at n photons) * n / N for groups of n = N per / B photons. Partitions where a group's metric is undefined are
+// skipped for that metric.
+uniformity_values split_variance(const detector_counts& c, int nx, const cell_range& roi,
+                                 int g, std::mt19937_64& rng) {
+  const int B = c.batches, per = B / g;
+  std::vector<int> order(B);
+  for (int b = 0; b < B; ++b) order[b] = b;
+  std::array<double, uniformity_metric_count> sum{};
+  std::array<int, uniformity_metric_count> used{};
+  std::vector<uniformity_values> m(g);
+  std::vector<double> cells(c.cells);
+  for (int p = 0; p < split_partitions; ++p) {
+    std::shuffle(order.begin(), order.end(), rng);
+    for (int k = 0; k < g; ++k) {
+      std::fill(cells.begin(), cells.end(), 0.0);
+      for (int j = k * per; j < (k + 1) * per; ++j)
+        for (int q = 0; q < c.cells; ++q) cells[q] += double(c.counts[size_t(order[j]) * c.cells + q]);
+      m[k] = uniformity_metrics(cells, nx, roi);
+    }
+    for (int i = 0; i < uniformity_metric_count; ++i) {
+      double mean = 0.0, ss = 0.0;
+      bool defined = true;
+      for (const auto& x : m) {
+        mean += x[i] / g;
+        defined = defined && !std::isnan(x[i]);
+      }
+      if (!defined) continue;
+      for (const auto& x : m) ss += (x[i] - mean) * (x[i] - mean);
+      sum[i] += ss / (g - 1) * per / B;
+      ++used[i];
+    }
+  }
+  uniformity_values v;
+  for (int i = 0; i < uniformity_metric_count; ++i) v[i] = used[i] ? sum[i] / used[i] : nan;
+  return v;
 }
 
 }  // namespace
@@ -97,29 +138,26 @@ uniformity_result uniformity_from_batches(const detector_counts& c, int nx,
   uniformity_result u;
   u.roi = roi;
   const int B = c.batches;
-  u.uncertainty = "jackknife over " + std::to_string(B) + " photon batches";
   std::vector<double> total(c.cells, 0.0);
   for (int b = 0; b < B; ++b)
     for (int k = 0; k < c.cells; ++k) total[k] += double(c.counts[size_t(b) * c.cells + k]);
   const uniformity_values full = uniformity_metrics(total, nx, roi);
-  // Batches hold different photon counts when N is not a multiple of B: normalise per photon.
-  uint64_t n_total = 0;
-  for (uint64_t n : batch_photons) n_total += n;
-  std::vector<std::vector<double>> reps(uniformity_metric_count);
-  std::vector<double> cells(c.cells);
-  for (int b = 0; b < B; ++b) {
-    const double n_rest = double(n_total - batch_photons[b]);
-    if (n_rest <= 0) continue;
-    for (int k = 0; k < c.cells; ++k)
-      cells[k] = (total[k] - double(c.counts[size_t(b) * c.cells + k])) / n_rest;
-    const uniformity_values m = uniformity_metrics(cells, nx, roi);
-    for (int i = 0; i < uniformity_metric_count; ++i) reps[i].push_back(m[i]);
-  }
+  // Fixed seed: the partitions are part of the estimator, so results stay reproducible.
+  std::mt19937_64 rng(0x9e3779b97f4a7c15ull);
+  const uniformity_values half = split_variance(c, nx, roi, 2, rng);
+  const bool quarter_ok = B >= 4;
+  const uniformity_values quarter = quarter_ok ? split_variance(c, nx, roi, 4, rng) : half;
+  u.uncertainty = quarter_ok ? "variance of independent half samples, extrapolated from quarter samples (" +
+                                   std::to_string(split_partitions) + " random partitions of " +
+                                   std::to_string(B) + " photon batches)"
+                             : "variance of independent half samples of " + std::to_string(B) +
+                                   " photon batches";
   for (int i = 0; i < uniformity_metric_count; ++i) {
     u.metrics[i].value = full[i];
-    const double n = double(reps[i].size());
-    u.metrics[i].stderr_ = std::isnan(full[i]) ? nan : spread(reps[i], (n - 1) / n);
+    const double v = half[i] + std::max(0.0, half[i] - quarter[i]);
+    u.metrics[i].stderr_ = std::isnan(full[i]) ? nan : std::sqrt(v);
   }
+  (void)batch_photons;  // the metrics are scale-free: group sums need no normalisation
   return u;
 }
 

@@ -12,10 +12,20 @@
 // A metric is NaN (null in JSON) when its denominator is zero (an unlit ROI).
 //
 // Uncertainties:
-//   forward tracer: delete-one-batch jackknife over the independent photon batches,
-//     var = (B-1)/B * sum_b (m_(-b) - mean)^2, where m_(-b) is the metric of all photons but
-//     batch b. Unlike recomputing the metric per batch, each replicate sees (B-1)/B of the
-//     photons, so the bias of min and max under noise barely differs from the full estimate.
+//   forward tracer: from independent sub-samples of the photon batches. Split the B batches
+//     at random into two halves, compute each metric on each half (N/2 photons each, disjoint,
+//     so independent): (m_a - m_b)^2 / 4 estimates Var(m at N/2) / 2, averaged over 64
+//     partitions. Quarters (N/4 photons) give Var(m at N/4) / 4 the same way. Both equal
+//     Var(m at N) when the metric's standard error scales as 1/sqrt(N), as it does for a
+//     smooth metric and for a minimum over many equally lit cells; in between (a few cells
+//     competing for the minimum, gaps comparable to the noise) fewer cells compete as N grows
+//     and the scaled variance rises, so the estimate extrapolates one halving further:
+//     var = v_half + max(0, v_half - v_quarter). With fewer than 4 batches, v_half alone.
+//     Why not the delete-one-batch jackknife (used before): min and max are not smooth
+//     functions of the cell means, and the jackknife overstated their errors up to 2x on
+//     evenly lit or sparse grids (min over near-equal cells switching cell between
+//     replicates), which tests/analysis/uniformity_test.cpp and tests/cli/uniformity_seeds_test.cpp
+//     now check against the spread over seeds.
 //   sppm / path: parametric bootstrap from the per-cell standard errors (cells drawn as
 //     independent normals, fixed seed, 200 replicates). SPPM kernels share photons between
 //     neighbouring cells, so this ignores their correlation.
@@ -67,7 +77,7 @@ struct uniformity_result {
   std::string uncertainty;  // how the standard errors were obtained
 };
 
-// Forward tracer: from per-batch cell counts (jackknife over batches).
+// Forward tracer: from per-batch cell counts (split-sample variance over batches).
 uniformity_result uniformity_from_batches(const detector_counts& c, int nx,
                                           const std::vector<uint64_t>& batch_photons,
                                           const cell_range& roi);

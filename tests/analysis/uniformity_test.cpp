@@ -1,6 +1,6 @@
 // Uniformity metrics against hand-computed values on synthetic grids, and their Monte Carlo
 // uncertainties against the spread over repeated synthetic runs (a chi-square test on the
-// variance ratio, Bonferroni over the metrics).
+// variance ratio, Bonferroni over the metrics), on smooth, evenly lit and sparse grids.
 #include "analysis/uniformity.h"
 
 #include <gtest/gtest.h>
@@ -134,10 +134,11 @@ detector_counts synthetic_run(const std::vector<double>& p, uint64_t n, int batc
 }
 
 // Variance-ratio check: s^2 / sigma^2 ~ chi2(R-1) when sigma is the true standard error.
+// cases: how many such checks the test function makes (Bonferroni).
 void expect_spread_matches(const std::vector<std::vector<double>>& values,
-                           const std::vector<std::vector<double>>& stderrs) {
+                           const std::vector<std::vector<double>>& stderrs, int cases = 1) {
   const int metrics = int(values.size());
-  const double alpha = test::false_alarm / metrics;
+  const double alpha = test::false_alarm / (metrics * cases);
   for (int i = 0; i < metrics; ++i) {
     const double R = double(values[i].size());
     double mean = 0.0, se2 = 0.0;
@@ -167,21 +168,46 @@ std::vector<double> gradient_grid(int nx, int ny) {
   return p;
 }
 
-TEST(uniformity_batches, jackknife_errors_match_spread_over_seeds) {
-  const int nx = 6, ny = 6, runs = 100, batches = 16;
-  const uint64_t n = 60000;
-  const auto p = gradient_grid(nx, ny);
-  std::mt19937_64 rng(test::test_seed());
-  std::vector<std::vector<double>> v(uniformity_metric_count), se(uniformity_metric_count);
-  std::vector<uint64_t> bp(batches, n / batches);
-  for (int r = 0; r < runs; ++r) {
-    const auto u = uniformity_from_batches(synthetic_run(p, n, batches, rng), nx, bp, full_grid(nx, ny));
-    for (int i = 0; i < uniformity_metric_count; ++i) {
-      v[i].push_back(u.metrics[i].value);
-      se[i].push_back(u.metrics[i].stderr_);
+// Cell probabilities of three regimes: smooth (gradient_grid); evenly lit (min and max over
+// many equal cells: the jackknife overstated their errors ~2x here); a point source 100 mm
+// over a 400 mm plane (four equal dim corners with few photons each, a peaked centre).
+struct grid_case {
+  const char* name;
+  int nx;
+  uint64_t photons;
+  std::vector<double> p;
+};
+std::vector<grid_case> grid_cases() {
+  std::vector<double> point(400);
+  for (int iy = 0; iy < 20; ++iy)
+    for (int ix = 0; ix < 20; ++ix) {
+      const double x = -190 + 20 * ix, y = -190 + 20 * iy;
+      point[size_t(iy) * 20 + ix] = std::pow(x * x + y * y + 1e4, -1.5);  // cos / r^2
     }
+  return {{"gradient", 6, 60000, gradient_grid(6, 6)},
+          {"even", 10, 60000, std::vector<double>(100, 1.0)},
+          {"point", 20, 15000, point}};
+}
+
+TEST(uniformity_batches, split_sample_errors_match_spread_over_seeds) {
+  const int runs = 100, batches = 16;
+  const auto cases = grid_cases();
+  for (const grid_case& g : cases) {
+    SCOPED_TRACE(g.name);
+    const int nx = g.nx, ny = int(g.p.size()) / nx;
+    std::mt19937_64 rng(test::test_seed());
+    std::vector<std::vector<double>> v(uniformity_metric_count), se(uniformity_metric_count);
+    std::vector<uint64_t> bp(batches, g.photons / batches);
+    for (int r = 0; r < runs; ++r) {
+      const auto u = uniformity_from_batches(synthetic_run(g.p, g.photons, batches, rng), nx, bp,
+                                             full_grid(nx, ny));
+      for (int i = 0; i < uniformity_metric_count; ++i) {
+        v[i].push_back(u.metrics[i].value);
+        se[i].push_back(u.metrics[i].stderr_);
+      }
+    }
+    expect_spread_matches(v, se, int(cases.size()));
   }
-  expect_spread_matches(v, se);
 }
 
 TEST(uniformity_cells, bootstrap_errors_match_spread_over_seeds) {
