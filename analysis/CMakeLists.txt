@@ -1,7 +1,13 @@
 add_library(lightguide_analysis
+  compare_report.cpp
   detector_stats.cpp
+  grid_map.cpp
+  html_text.cpp
+  profile.cpp
   report_html.cpp
   results.cpp
+  svg_chart.cpp
+  svg_heatmap.cpp
   uniformity.cpp
 )
 target_include_directories(lightguide_analysis PUBLIC ${PROJECT_SOURCE_DIR})

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/profile.h"
 #include "analysis/report_html.h"
 #include "core/exr_image.h"
 #include "core/png_image.h"
@@ -218,6 +219,13 @@ void write_results(const std::string& dir, const run_record& r, const run_report
         csv << d.cell_x(ix) << ',' << d.cell_y(iy) << ',' << e.value << ',' << e.stderr_ << '\n';
       }
     write_file_atomic((std::filesystem::path(dir) / (d.id + ".csv")).string(), csv.str());
+    const auto profiles = grid_profiles(plane_map(d, s.cell_lux));
+    write_file_atomic(
+        (std::filesystem::path(dir) / (d.id + "_profile.csv")).string(),
+        profile_csv(profiles, {"lightguide illuminance profiles of detector '" + d.id + "' of spec '" +
+                                   r.spec_name + "' (" + r.spec_file + ")",
+                               "photons " + std::to_string(r.result.ledger.emitted) + ", seed " +
+                                   std::to_string(r.seed) + (r.result.complete ? "" : ", INCOMPLETE run")}));
     if (opt.csv_grid) {
       // Matrix form for spreadsheets: rows from the +y edge down, as the map is viewed.
       std::ostringstream g;

@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 
+#include "analysis/compare_report.h"
 #include "analysis/results.h"
 #include "analysis/uniformity.h"
 #include "lightguide/design.h"
@@ -181,11 +182,30 @@ int run_compare(const compare_options& o) {
   const std::string key = detector_ids.empty() ? "" : detector_ids[0];
   const auto eff = [&](const row& r) {
     const auto& d = r.summary["detectors"];
-    return d.contains(key) ? d[key]["efficiency"].get<double>() : -1.0;
+    return d.contains(key) && d[key]["efficiency"].is_number() ? d[key]["efficiency"].get<double>() : -1.0;
   };
+  std::vector<size_t> rank(rows.size());
+  for (size_t k = 0; k < rows.size(); ++k) rank[k] = k;
+  std::stable_sort(rank.begin(), rank.end(), [&](size_t a, size_t b) { return eff(rows[a]) > eff(rows[b]); });
   std::vector<const row*> order;
-  for (const row& r : rows) order.push_back(&r);
-  std::stable_sort(order.begin(), order.end(), [&](auto* a, auto* b) { return eff(*a) > eff(*b); });
+  for (size_t k : rank) order.push_back(&rows[k]);
+
+  // report.html: the variants side by side, maps read back from each run's ID.csv.
+  std::vector<compare_entry> entries;
+  for (const row& r : rows) {
+    compare_entry e{r.run->name, r.run->parameters, r.summary, r.seconds, {}};
+    for (const auto& [id, d] : r.summary["detectors"].items())
+      if (d.contains("cells"))
+        e.maps[id] = read_grid_csv((fs::path(o.out) / r.run->name / (id + ".csv")).string(),
+                                   d["cells"][0].get<int>(), d["cells"][1].get<int>());
+    entries.push_back(std::move(e));
+  }
+  const std::string title = o.specs.size() == 1 && !rows.empty()
+                                ? rows[0].summary.value("name", fs::path(o.specs[0]).stem().string())
+                                : "comparison of " + std::to_string(rows.size()) + " specs";
+  write_file_atomic((fs::path(o.out) / "report.html").string(),
+                    compare_report_html(title, entries, rank, detector_ids));
+
   std::printf("ranked by efficiency on detector '%s'\n", key.c_str());
   std::printf("  %4s %-28s %20s %20s %20s %5s %9s\n", "rank", "variant", "efficiency", "min_over_max",
               "cv", "pass", "runtime_s");
@@ -209,7 +229,8 @@ int run_compare(const compare_options& o) {
     std::printf("  %4zu %-28s %20s %20s %20s %5s %9.2f\n", k + 1, r.run->name.c_str(), e.c_str(),
                 u.c_str(), cv.c_str(), pass.c_str(), r.seconds);
   }
-  std::printf("comparison in %s\n", (fs::path(o.out) / "comparison.csv").string().c_str());
+  std::printf("comparison in %s and %s\n", (fs::path(o.out) / "comparison.csv").string().c_str(),
+              (fs::path(o.out) / "report.html").string().c_str());
   return 0;
 }
 

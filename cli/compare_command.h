@@ -6,7 +6,8 @@
 // written there as spec.json, with relative mesh file paths made absolute). Writes
 // DIR/comparison.csv -- a row per variant: name, parameters, per detector efficiency and every
 // uniformity metric with standard errors and the pass flag, runtime -- and prints a table
-// ranked by the first detector's efficiency.
+// ranked by the first detector's efficiency, and DIR/report.html, the variants side by side
+// (analysis/compare_report.h).
 #pragma once
 
 #include <CLI/CLI.hpp>
