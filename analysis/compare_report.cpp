@@ -106,7 +106,9 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
     for (size_t i : order)
       if (runs[i].maps.count(id)) {
         const grid_map& m = runs[i].maps.at(id);
-        svg_heatmap(h, runs[i].name, "lux", m.top_down_values(), m.nx, m.ny, hi);
+        // Small enough that about five maps fit a 1200 px wide window.
+        svg_heatmap(h, runs[i].name, "lux", m.top_down_values(), m.nx, m.ny, hi,
+                    std::clamp(1000.0 / double(order.size()) - 110.0, 120.0, 320.0));
       }
     h << "</div>\n";
 

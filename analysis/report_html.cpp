@@ -55,6 +55,12 @@ std::string report_html(const run_record& r, const run_report& rep) {
     }
     h << "</table>\n<p>Standard errors: " << html_escape(rep.uniformity.empty() ? "" : rep.uniformity[0].uncertainty)
       << " (metrics); efficiency from independent batches or passes.</p>\n";
+    for (const auto& d : rep.detectors) {
+      const auto& u = S["detectors"][d.id]["uniformity"];
+      if (u.contains("warning"))
+        h << "<p class=\"fail\">" << html_escape(d.id) << ": " << html_escape(u["warning"].get<std::string>())
+          << "</p>\n";
+    }
     for (size_t i = 0; i < rep.detectors.size(); ++i) {
       const irradiance_plane& d = r.detectors[i];
       const grid_map m = plane_map(d, rep.detectors[i].cell_lux);

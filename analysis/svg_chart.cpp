@@ -98,12 +98,12 @@ void svg_line_chart(std::ostream& out, const std::string& title, const std::stri
   for (double y = 0; y <= y1 * (1 + 1e-9); y += ystep)
     out << "<path d=\"M" << left - 4 << ' ' << py(y) << "H" << left + pw
         << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << py(y) + 4
-        << "\" text-anchor=\"end\">" << html_number(y) << "</text>\n";
+        << "\" text-anchor=\"end\">" << html_number(y, "%.6g") << "</text>\n";
   const double xstep = nice_step(x1 - x0, 6);
   for (double x = std::ceil(x0 / xstep) * xstep; x <= x1 + 1e-9 * (x1 - x0); x += xstep)
     out << "<path d=\"M" << px(x) << ' ' << top + ph << "V" << top + ph + 4
         << "\" stroke=\"#333\"/><text x=\"" << px(x) << "\" y=\"" << top + ph + 16
-        << "\" text-anchor=\"middle\">" << html_number(std::abs(x) < 1e-9 * xstep ? 0.0 : x)
+        << "\" text-anchor=\"middle\">" << html_number(std::abs(x) < 1e-9 * xstep ? 0.0 : x, "%.6g")
         << "</text>\n";
   out << "<text x=\"" << left + pw / 2 << "\" y=\"" << top + ph + 34 << "\" text-anchor=\"middle\">"
       << html_escape(x_label) << "</text><text transform=\"translate(14 " << top + ph / 2

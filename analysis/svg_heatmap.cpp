@@ -23,7 +23,7 @@ std::string heatmap_colour(double t) {
 }
 
 void svg_heatmap(std::ostream& out, const std::string& title, const std::string& unit,
-                 std::vector<double> v, int w, int hgt, double scale_max) {
+                 std::vector<double> v, int w, int hgt, double scale_max, double side_px) {
   // Block-average large images so the page stays small.
   constexpr int max_side = 96;
   const int bx = (w + max_side - 1) / max_side, by = (hgt + max_side - 1) / max_side;
@@ -42,7 +42,7 @@ void svg_heatmap(std::ostream& out, const std::string& title, const std::string&
   }
   double hi = scale_max;
   if (std::isnan(hi)) hi = v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
-  const double cell = std::max(2.0, std::min(320.0 / w, 320.0 / hgt));
+  const double cell = std::max(1.0, std::min(side_px / w, side_px / hgt));
   const double W = cell * w, H = cell * hgt;
   out << "<figure><figcaption>" << html_escape(title)
       << "</figcaption>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W + 90

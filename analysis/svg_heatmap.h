@@ -14,8 +14,10 @@ std::string heatmap_colour(double t);
 
 // Writes <figure> with an <svg>: values row-major, w x h, row 0 drawn at the top. The colour
 // scale runs from 0 to scale_max; NaN (the default) takes the grid's own maximum. Heatmaps
-// drawn side by side share scale_max so their colours compare.
+// drawn side by side share scale_max so their colours compare. side_px: the longer side of
+// the map in CSS pixels.
 void svg_heatmap(std::ostream& out, const std::string& title, const std::string& unit,
-                 std::vector<double> values, int w, int h, double scale_max = NAN);
+                 std::vector<double> values, int w, int h, double scale_max = NAN,
+                 double side_px = 320);
 
 }  // namespace lg

@@ -29,13 +29,19 @@ constexpr int split_partitions = 64;
 // (a remainder left out) of the groups' sample variance of each metric times per / B: an
 // estimate of Var(metric at n photons) * n / N for groups of n = N per / B photons. Partitions where a group's metric is undefined are
 // skipped for that metric.
-uniformity_values split_variance(const detector_counts& c, int nx, const cell_range& roi,
-                                 int g, std::mt19937_64& rng) {
+struct split_result {
+  uniformity_values var;
+  std::array<bool, uniformity_metric_count> all_zero;  // the metric was 0 in every group
+};
+split_result split_variance(const detector_counts& c, int nx, const cell_range& roi, int g,
+                            std::mt19937_64& rng) {
   const int B = c.batches, per = B / g;
   std::vector<int> order(B);
   for (int b = 0; b < B; ++b) order[b] = b;
   std::array<double, uniformity_metric_count> sum{};
   std::array<int, uniformity_metric_count> used{};
+  split_result r;
+  r.all_zero.fill(true);
   std::vector<uniformity_values> m(g);
   std::vector<double> cells(c.cells);
   for (int p = 0; p < split_partitions; ++p) {
@@ -52,6 +58,7 @@ uniformity_values split_variance(const detector_counts& c, int nx, const cell_ra
       for (const auto& x : m) {
         mean += x[i] / g;
         defined = defined && !std::isnan(x[i]);
+        r.all_zero[i] = r.all_zero[i] && x[i] == 0.0;
       }
       if (!defined) continue;
       for (const auto& x : m) ss += (x[i] - mean) * (x[i] - mean);
@@ -59,9 +66,8 @@ uniformity_values split_variance(const detector_counts& c, int nx, const cell_ra
       ++used[i];
     }
   }
-  uniformity_values v;
-  for (int i = 0; i < uniformity_metric_count; ++i) v[i] = used[i] ? sum[i] / used[i] : nan;
-  return v;
+  for (int i = 0; i < uniformity_metric_count; ++i) r.var[i] = used[i] ? sum[i] / used[i] : nan;
+  return r;
 }
 
 }  // namespace
@@ -144,19 +150,36 @@ uniformity_result uniformity_from_batches(const detector_counts& c, int nx,
   const uniformity_values full = uniformity_metrics(total, nx, roi);
   // Fixed seed: the partitions are part of the estimator, so results stay reproducible.
   std::mt19937_64 rng(0x9e3779b97f4a7c15ull);
-  const uniformity_values half = split_variance(c, nx, roi, 2, rng);
+  const split_result half = split_variance(c, nx, roi, 2, rng);
   const bool quarter_ok = B >= 4;
-  const uniformity_values quarter = quarter_ok ? split_variance(c, nx, roi, 4, rng) : half;
+  const split_result quarter = quarter_ok ? split_variance(c, nx, roi, 4, rng) : half;
   u.uncertainty = quarter_ok ? "variance of independent half samples, extrapolated from quarter samples (" +
                                    std::to_string(split_partitions) + " random partitions of " +
                                    std::to_string(B) + " photon batches)"
                              : "variance of independent half samples of " + std::to_string(B) +
                                    " photon batches";
+  // Photons in the dimmest cell of the ROI and of each sample-point set.
+  double n_min = HUGE_VAL, n_min9 = HUGE_VAL, n_min13 = HUGE_VAL;
+  for (int iy = roi.iy0; iy < roi.iy1; ++iy)
+    for (int ix = roi.ix0; ix < roi.ix1; ++ix) n_min = std::min(n_min, total[size_t(iy) * nx + ix]);
+  if (roi.nx() > 0 && roi.ny() > 0) {
+    const auto pts = uniformity_points(roi);
+    for (int k = 0; k < 13; ++k) {
+      n_min13 = std::min(n_min13, total[size_t(pts[k][1]) * nx + pts[k][0]]);
+      if (k == 8) n_min9 = n_min13;
+    }
+  }
+  const double dimmest[uniformity_metric_count] = {n_min, n_min, nan, n_min9, n_min13};
   for (int i = 0; i < uniformity_metric_count; ++i) {
     u.metrics[i].value = full[i];
-    const double v = half[i] + std::max(0.0, half[i] - quarter[i]);
+    double v = half.var[i] + std::max(0.0, half.var[i] - quarter.var[i]);
+    if (half.all_zero[i] && full[i] > 0.0 && dimmest[i] > 0.0) v = full[i] * full[i] / dimmest[i];
     u.metrics[i].stderr_ = std::isnan(full[i]) ? nan : std::sqrt(v);
   }
+  if (n_min < low_count_photons)
+    u.warning = "the dimmest cell holds " + std::to_string(uint64_t(n_min)) + " photons (< " +
+                std::to_string(low_count_photons) +
+                "): min-based metrics are noise-dominated and biased low; trace more photons";
   (void)batch_photons;  // the metrics are scale-free: group sums need no normalisation
   return u;
 }
@@ -209,6 +232,7 @@ nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json&
   j["roi_cells"] = {u.roi.ix0, u.roi.iy0, u.roi.ix1, u.roi.iy1};
   j["uncertainty"] = u.uncertainty;
   if (any_target) j["pass"] = all_pass;
+  if (!u.warning.empty()) j["warning"] = u.warning;
   return j;
 }
 

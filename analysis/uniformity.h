@@ -26,6 +26,11 @@
 //     evenly lit or sparse grids (min over near-equal cells switching cell between
 //     replicates), which tests/analysis/uniformity_test.cpp and tests/cli/uniformity_seeds_test.cpp
 //     now check against the spread over seeds.
+//     Few photons in the dimmest cell: below low_count_photons (25, i.e. a 20 % Poisson
+//     error on that cell alone) the min-based metrics are noise-dominated and biased low; the
+//     result carries a warning. When every sub-sample's dimmest cell is empty but the full
+//     sample's is not, the split variance is 0 and a min-based metric's standard error is
+//     taken as its value / sqrt(photons in its dimmest cell), that cell's Poisson error.
 //   sppm / path: parametric bootstrap from the per-cell standard errors (cells drawn as
 //     independent normals, fixed seed, 200 replicates). SPPM kernels share photons between
 //     neighbouring cells, so this ignores their correlation.
@@ -45,6 +50,7 @@
 namespace lg {
 
 inline constexpr int uniformity_metric_count = 5;
+inline constexpr int low_count_photons = 25;
 inline constexpr std::array<const char*, uniformity_metric_count> uniformity_metric_names = {
     "min_over_max", "min_over_mean", "cv", "nine_point", "thirteen_point"};
 // Index of a metric name, or -1.
@@ -75,6 +81,7 @@ struct uniformity_result {
   cell_range roi;
   std::array<estimate, uniformity_metric_count> metrics;
   std::string uncertainty;  // how the standard errors were obtained
+  std::string warning;      // set when the dimmest ROI cell holds too few photons (forward)
 };
 
 // Forward tracer: from per-batch cell counts (split-sample variance over batches).
@@ -85,7 +92,8 @@ uniformity_result uniformity_from_batches(const detector_counts& c, int nx,
 uniformity_result uniformity_from_cells(const std::vector<estimate>& cells, int nx,
                                         const cell_range& roi, uint64_t seed = 1);
 
-// summary.json object: {metric: {value, stderr[, target, pass]}, roi_cells, uncertainty[, pass]}.
+// summary.json object: {metric: {value, stderr[, target, pass]}, roi_cells, uncertainty[, pass]
+// [, warning]}.
 // targets is the detector's "uniformity_targets" object (or null).
 nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json& targets);
 

@@ -42,6 +42,8 @@ void print_uniformity(const lg::run_report& rep) {
       std::printf(" %19s", cell);
     }
     std::printf("\n");
+    if (u.contains("warning"))
+      std::printf("  %-20s warning: %s\n", "", u["warning"].get<std::string>().c_str());
   }
 }
 constexpr int exit_interrupted = 130;
