@@ -1,7 +1,8 @@
 include(GoogleTest)
-add_executable(cli_tests cli_run.cpp cli_test.cpp mesh_command_test.cpp uniformity_cli_test.cpp)
+add_executable(cli_tests cli_run.cpp cli_test.cpp mesh_command_test.cpp uniformity_cli_test.cpp
+  uniformity_seeds_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/stats.cpp)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   LIGHTGUIDE_EXE="$<TARGET_FILE:lightguide>"
   LIGHTGUIDE_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
