@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(cmake g++ make libembree-dev libcgal-dev libeigen3-dev nlohmann-json3-dev
           libopenexr-dev libtbb-dev libgtest-dev libgmock-dev libcli11-dev libbenchmark-dev
-          chromium)
+          zlib1g-dev chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,11 +1,14 @@
 include(GoogleTest)
 add_executable(cli_tests cli_run.cpp cli_test.cpp mesh_command_test.cpp uniformity_cli_test.cpp
-  uniformity_seeds_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/stats.cpp)
+  uniformity_seeds_test.cpp golden_test.cpp report_browser_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/stats.cpp)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen GTest::gtest_main)
+find_package(ZLIB REQUIRED)  # to decode Chromium's PNG screenshots
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen ZLIB::ZLIB
+  GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   LIGHTGUIDE_EXE="$<TARGET_FILE:lightguide>"
-  LIGHTGUIDE_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+  LIGHTGUIDE_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+  LIGHTGUIDE_GOLDEN="${PROJECT_SOURCE_DIR}/tests/golden")
 target_compile_options(cli_tests PRIVATE -Wno-array-bounds)
 add_dependencies(cli_tests lightguide)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
