@@ -105,6 +105,34 @@ TEST(cli_uniformity, metrics_targets_and_grid_csv) {
   EXPECT_NE(page.find("Energy ledger"), std::string::npos);
   for (const char* external : {"src=", "href=", "url(", "@import", "<script", "<link"})
     EXPECT_EQ(page.find(external), std::string::npos) << external;
+  EXPECT_NE(page.find("floor along x"), std::string::npos);
+
+  // floor_profile.csv: per column the mean over the rows of floor.csv with the
+  // independent-cells error, and the centre line = mean of rows 9 and 10 (20 rows).
+  const auto prof = csv_rows(dir / "out" / "floor_profile.csv");
+  ASSERT_EQ(prof.size(), 41u);
+  EXPECT_EQ(prof[0], (std::vector<std::string>{"axis", "position_mm", "illuminance_lux", "stderr_lux",
+                                               "centre_lux", "centre_stderr_lux"}));
+  const auto cell = [&](int ix, int iy, int col) { return std::stod(longf[1 + size_t(iy) * 20 + ix][col]); };
+  for (int a = 0; a < 2; ++a)
+    for (int i = 0; i < 20; ++i) {
+      const auto& row = prof[1 + size_t(a) * 20 + i];
+      EXPECT_EQ(row[0], a == 0 ? "x" : "y");
+      double mean = 0.0, var = 0.0;
+      for (int j = 0; j < 20; ++j) {
+        const int ix = a == 0 ? i : j, iy = a == 0 ? j : i;
+        mean += cell(ix, iy, 2) / 20;
+        var += std::pow(cell(ix, iy, 3) / 20, 2);
+      }
+      const double centre = a == 0 ? (cell(i, 9, 2) + cell(i, 10, 2)) / 2 : (cell(9, i, 2) + cell(10, i, 2)) / 2;
+      EXPECT_DOUBLE_EQ(std::stod(row[1]), cell(a == 0 ? i : 0, a == 0 ? 0 : i, a));
+      EXPECT_NEAR(std::stod(row[2]), mean, 1e-6 * mean);
+      EXPECT_NEAR(std::stod(row[3]), std::sqrt(var), 1e-6 * std::sqrt(var));
+      EXPECT_NEAR(std::stod(row[4]), centre, 1e-6 * centre);
+    }
+  std::ifstream pt(dir / "out" / "floor_profile.csv");
+  std::getline(pt, first);
+  EXPECT_NE(first.find("point"), std::string::npos) << "spec name in the header: " << first;
 }
 
 TEST(cli_uniformity, roi_and_bad_keys_name_the_pointer) {
@@ -164,6 +192,19 @@ TEST(cli_compare, variants_and_sweep_reach_their_fields) {
     const json s = json::parse(in);
     EXPECT_EQ(std::stod(rows[k][2]), s["detectors"]["floor"]["efficiency"].get<double>()) << rows[k][0];
   }
+  // report.html: every variant in the ranked table, one heatmap per variant in a row.
+  std::ifstream ht(dir / "out" / "report.html");
+  std::ostringstream html;
+  html << ht.rdbuf();
+  const std::string page = html.str();
+  for (const char* name : {"base", "low", "0=200", "0=400", "0=600"})
+    EXPECT_NE(page.find("<figcaption>" + std::string(name) + "</figcaption>"), std::string::npos) << name;
+  EXPECT_NE(page.find("/detectors/0/center=[0,0,-50]"), std::string::npos);
+  EXPECT_NE(page.find("cv (lower is better)"), std::string::npos);
+  EXPECT_NE(page.find("floor along x"), std::string::npos);
+  for (const char* external : {"src=", "href=", "url(", "@import", "<script", "<link"})
+    EXPECT_EQ(page.find(external), std::string::npos) << external;
+
   std::ifstream in(dir / "out" / "0=400" / "summary.json");
   const json s = json::parse(in);
   EXPECT_EQ(s["resolved_spec"]["detectors"][0]["size"][0].get<double>(), 400.0);
