@@ -13,7 +13,9 @@
 namespace lg {
 namespace {
 
-double number(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
+double number(const nlohmann::json& v) {
+  return v.is_number() ? v.get<double>() : NAN;
+}
 
 // "value ± stderr", or a dash for an undefined metric.
 std::string with_error(const nlohmann::json& value, const nlohmann::json& error) {
@@ -26,7 +28,9 @@ nlohmann::json metric(const nlohmann::json& det, int k) {
   if (k == 0) return {{"value", det["efficiency"]}, {"stderr", det["efficiency_stderr"]}};
   return det["uniformity"][uniformity_metric_names[k - 1]];
 }
-std::string metric_name(int k) { return k == 0 ? "efficiency" : uniformity_metric_names[k - 1]; }
+std::string metric_name(int k) {
+  return k == 0 ? "efficiency" : uniformity_metric_names[k - 1];
+}
 
 }  // namespace
 
@@ -35,20 +39,23 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
                                 const std::vector<std::string>& detector_ids) {
   std::ostringstream h;
   h << html_page_head(title + " \u2013 lightguide compare");
-  h << "<h1>" << html_escape(title) << "</h1>\n<p>" << runs.size() << " runs, ranked by efficiency on detector '"
+  h << "<h1>" << html_escape(title) << "</h1>\n<p>" << runs.size()
+    << " runs, ranked by efficiency on detector '"
     << html_escape(detector_ids.empty() ? "" : detector_ids[0])
     << "'. Each run's own report is in its directory (NAME/report.html).</p>\n";
 
   // Parameters of each variant.
-  h << "<h2>Variants</h2>\n<table><tr><th>variant</th><th>parameters</th><th>method</th><th>photons</th>"
+  h << "<h2>Variants</h2>\n<table><tr><th>variant</th><th>parameters</th><th>method</"
+       "th><th>photons</th>"
        "<th>seed</th><th>complete</th><th>runtime s</th></tr>\n";
   for (size_t i : order) {
     const compare_entry& r = runs[i];
-    h << "<tr><td>" << html_escape(r.name) << "</td><td style=\"text-align:left\">" << html_escape(r.parameters)
-      << "</td><td>" << html_escape(r.summary.value("method", "")) << "</td><td>"
-      << r.summary.value("photons", uint64_t(0)) << "</td><td>" << r.summary.value("seed", uint64_t(0))
-      << "</td><td>" << (r.summary.value("complete", false) ? "yes" : "<b class=\"fail\">no</b>")
-      << "</td><td>" << html_number(r.seconds, "%.2f") << "</td></tr>\n";
+    h << "<tr><td>" << html_escape(r.name) << "</td><td style=\"text-align:left\">"
+      << html_escape(r.parameters) << "</td><td>" << html_escape(r.summary.value("method", ""))
+      << "</td><td>" << r.summary.value("photons", uint64_t(0)) << "</td><td>"
+      << r.summary.value("seed", uint64_t(0)) << "</td><td>"
+      << (r.summary.value("complete", false) ? "yes" : "<b class=\"fail\">no</b>") << "</td><td>"
+      << html_number(r.seconds, "%.2f") << "</td></tr>\n";
   }
   h << "</table>\n";
 
@@ -71,11 +78,13 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
         const nlohmann::json m = metric(d, k);
         const bool fail = m.contains("pass") && !m["pass"].get<bool>();
         h << "<td" << (fail ? " class=\"fail\"" : "") << ">" << with_error(m["value"], m["stderr"])
-          << (m.contains("target") ? " (target " + html_number(m["target"].get<double>()) + ")" : "")
+          << (m.contains("target") ? " (target " + html_number(m["target"].get<double>()) + ")"
+                                   : "")
           << "</td>";
       }
       const auto& u = d["uniformity"];
-      h << "<td>" << (u.contains("pass") ? (u["pass"].get<bool>() ? "yes" : "<b class=\"fail\">no</b>") : "")
+      h << "<td>"
+        << (u.contains("pass") ? (u["pass"].get<bool>() ? "yes" : "<b class=\"fail\">no</b>") : "")
         << "</td></tr>\n";
     }
     h << "</table>\n";
@@ -91,8 +100,8 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
         bars.push_back({runs[i].name, number(m["value"]), number(m["stderr"])});
       }
       const bool lower = k > 0 && uniformity_lower_is_better(k - 1);
-      svg_bar_chart(h, metric_name(k) + (lower ? " (lower is better)" : " (higher is better)"), bars,
-                    false, k == 0 ? 0.0 : 1.0);
+      svg_bar_chart(h, metric_name(k) + (lower ? " (lower is better)" : " (higher is better)"),
+                    bars, false, k == 0 ? 0.0 : 1.0);
     }
     h << "</div>\n";
 
@@ -127,8 +136,9 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
     if (!along[0].empty()) {
       h << "<div>\n";
       for (int a = 0; a < 2; ++a)
-        svg_line_chart(h, id + " along " + axis[a] + " (mean over " + across[a] + ", bands +-1 stderr)",
-                       axis[a] + " (mm)", "illuminance (lux)", along[a]);
+        svg_line_chart(
+            h, id + " along " + axis[a] + " (mean over " + across[a] + ", bands +-1 stderr)",
+            axis[a] + " (mm)", "illuminance (lux)", along[a]);
       h << "</div>\n";
     }
   }

@@ -49,7 +49,8 @@ grid_map read_grid_csv(const std::string& path, int nx, int ny) {
       continue;
     }
     const size_t k = m.cells.size();
-    if (k >= size_t(nx) * ny) throw std::runtime_error(path + ": more rows than " + std::to_string(nx * ny) + " cells");
+    if (k >= size_t(nx) * ny)
+      throw std::runtime_error(path + ": more rows than " + std::to_string(nx * ny) + " cells");
     try {
       m.x[k % nx] = std::stod(f[0]);
       m.y[k / nx] = std::stod(f[1]);

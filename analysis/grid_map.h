@@ -13,9 +13,9 @@ namespace lg {
 
 struct grid_map {
   int nx = 0, ny = 0;
-  std::vector<double> x, y;             // cell-centre coordinates, nx and ny of them (mm)
+  std::vector<double> x, y;                // cell-centre coordinates, nx and ny of them (mm)
   std::string x_name = "x", y_name = "y";  // axis names for labels
-  std::vector<estimate> cells;          // row-major, row iy = 0 at the low-y edge
+  std::vector<estimate> cells;             // row-major, row iy = 0 at the low-y edge
   const estimate& at(int ix, int iy) const { return cells[size_t(iy) * nx + ix]; }
   // Values with the high-y row first, as a map is viewed (heatmaps, images).
   std::vector<double> top_down_values() const;

@@ -19,11 +19,11 @@
 namespace lg {
 
 struct axis_profile {
-  std::string axis;               // the map's axis name the profile runs along
-  std::string across;             // the other axis
-  std::vector<double> position;   // cell centres along the axis (mm)
-  std::vector<estimate> mean;     // mean over the other axis
-  std::vector<estimate> centre;   // centre line
+  std::string axis;              // the map's axis name the profile runs along
+  std::string across;            // the other axis
+  std::vector<double> position;  // cell centres along the axis (mm)
+  std::vector<estimate> mean;    // mean over the other axis
+  std::vector<estimate> centre;  // centre line
 };
 
 // [0] along x (a value per column), [1] along y (a value per row).

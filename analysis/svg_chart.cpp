@@ -27,15 +27,15 @@ const char* chart_colour(size_t k) {
 
 void svg_bar_chart(std::ostream& out, const std::string& title, const std::vector<chart_bar>& bars,
                    bool percent, double axis_max) {
-  constexpr double label_w = 170, bar_w = 300, row_h = 22;
+  constexpr double label_w = 130, bar_w = 240, row_h = 22;
   double hi = axis_max;
   for (const chart_bar& b : bars)
     if (std::isfinite(b.value)) hi = std::max(hi, b.value + (std::isfinite(b.error) ? b.error : 0));
   if (!(hi > 0)) hi = 1.0;
   const double scale = bar_w / hi;
   out << "<figure><figcaption>" << html_escape(title)
-      << "</figcaption>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << label_w + bar_w + 150
-      << "\" height=\"" << row_h * bars.size() + 4 << "\">\n";
+      << "</figcaption>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\""
+      << label_w + bar_w + 150 << "\" height=\"" << row_h * bars.size() + 4 << "\">\n";
   for (size_t k = 0; k < bars.size(); ++k) {
     const chart_bar& b = bars[k];
     const double y = row_h * k;
@@ -58,10 +58,12 @@ void svg_bar_chart(std::ostream& out, const std::string& title, const std::vecto
           << "\" stroke=\"#111\" stroke-width=\"1.2\" fill=\"none\"/>";
       text_x = x1 + 5;
     }
-    const std::string value = percent ? html_number(100 * b.value, "%.2f") + " %" : html_number(b.value);
-    const std::string error =
-        b.error > 0 ? " &plusmn; " + (percent ? html_number(100 * b.error, "%.2f") : html_number(b.error, "%.2g"))
-                    : "";
+    const std::string value =
+        percent ? html_number(100 * b.value, "%.2f") + " %" : html_number(b.value);
+    const std::string error = b.error > 0
+                                  ? " &plusmn; " + (percent ? html_number(100 * b.error, "%.2f")
+                                                            : html_number(b.error, "%.2g"))
+                                  : "";
     out << "<text x=\"" << text_x << "\" y=\"" << y + 15 << "\" font-size=\"12\">" << value << error
         << "</text>\n";
   }
@@ -70,13 +72,14 @@ void svg_bar_chart(std::ostream& out, const std::string& title, const std::vecto
 
 void svg_line_chart(std::ostream& out, const std::string& title, const std::string& x_label,
                     const std::string& y_label, const std::vector<chart_series>& series) {
-  constexpr double W = 560, H = 300, left = 64, right = 16, top = 12, bottom = 44;
+  constexpr double W = 520, H = 300, left = 64, right = 16, top = 12, bottom = 44;
   double x0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = 0.0;
   for (const chart_series& s : series)
     for (size_t i = 0; i < s.x.size(); ++i) {
       x0 = std::min(x0, s.x[i]);
       x1 = std::max(x1, s.x[i]);
-      if (std::isfinite(s.y[i])) y1 = std::max(y1, s.y[i] + (i < s.error.size() ? s.error[i] : 0.0));
+      if (std::isfinite(s.y[i]))
+        y1 = std::max(y1, s.y[i] + (i < s.error.size() ? s.error[i] : 0.0));
     }
   if (!(x1 > x0)) {
     x0 -= 0.5;
@@ -113,14 +116,16 @@ void svg_line_chart(std::ostream& out, const std::string& title, const std::stri
     const chart_series& s = series[k];
     if (s.error.size() != s.x.size() || s.x.empty()) continue;
     out << "<polygon fill=\"" << chart_colour(k) << "\" fill-opacity=\"0.2\" points=\"";
-    for (size_t i = 0; i < s.x.size(); ++i) out << px(s.x[i]) << ',' << py(s.y[i] + s.error[i]) << ' ';
+    for (size_t i = 0; i < s.x.size(); ++i)
+      out << px(s.x[i]) << ',' << py(s.y[i] + s.error[i]) << ' ';
     for (size_t i = s.x.size(); i-- > 0;)
       out << px(s.x[i]) << ',' << py(std::max(0.0, s.y[i] - s.error[i])) << ' ';
     out << "\"/>\n";
   }
   for (size_t k = 0; k < series.size(); ++k) {
     const chart_series& s = series[k];
-    out << "<polyline fill=\"none\" stroke=\"" << chart_colour(k) << "\" stroke-width=\"1.6\" points=\"";
+    out << "<polyline fill=\"none\" stroke=\"" << chart_colour(k)
+        << "\" stroke-width=\"1.6\" points=\"";
     for (size_t i = 0; i < s.x.size(); ++i) out << px(s.x[i]) << ',' << py(s.y[i]) << ' ';
     out << "\"/>\n";
     const double lx = left + (k % 3) * (pw / 3), ly = H + 18 * (k / 3);

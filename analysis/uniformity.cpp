@@ -10,7 +10,9 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-double ratio(double a, double b) { return b > 0.0 ? a / b : nan; }
+double ratio(double a, double b) {
+  return b > 0.0 ? a / b : nan;
+}
 
 // Standard error of bootstrap replicates: sqrt(scale * sum of squared deviations).
 double spread(const std::vector<double>& x, double scale) {
@@ -27,8 +29,8 @@ constexpr int split_partitions = 64;
 
 // Mean over random partitions of the batches into g equal groups of per = floor(B / g) batches
 // (a remainder left out) of the groups' sample variance of each metric times per / B: an
-// estimate of Var(metric at n photons) * n / N for groups of n = N per / B photons. Partitions where a group's metric is undefined are
-// skipped for that metric.
+// estimate of Var(metric at n photons) * n / N for groups of n = N per / B photons. Partitions
+// where a group's metric is undefined are skipped for that metric.
 struct split_result {
   uniformity_values var;
   std::array<bool, uniformity_metric_count> all_zero;  // the metric was 0 in every group
@@ -49,7 +51,8 @@ split_result split_variance(const detector_counts& c, int nx, const cell_range& 
     for (int k = 0; k < g; ++k) {
       std::fill(cells.begin(), cells.end(), 0.0);
       for (int j = k * per; j < (k + 1) * per; ++j)
-        for (int q = 0; q < c.cells; ++q) cells[q] += double(c.counts[size_t(order[j]) * c.cells + q]);
+        for (int q = 0; q < c.cells; ++q)
+          cells[q] += double(c.counts[size_t(order[j]) * c.cells + q]);
       m[k] = uniformity_metrics(cells, nx, roi);
     }
     for (int i = 0; i < uniformity_metric_count; ++i) {
@@ -102,13 +105,16 @@ std::array<std::array<int, 2>, 13> uniformity_points(const cell_range& roi) {
   std::array<std::array<int, 2>, 13> p{};
   int k = 0;
   for (double fy : {1.0 / 6, 0.5, 5.0 / 6})
-    for (double fx : {1.0 / 6, 0.5, 5.0 / 6}) p[k++] = {at(roi.ix0, roi.nx(), fx), at(roi.iy0, roi.ny(), fy)};
+    for (double fx : {1.0 / 6, 0.5, 5.0 / 6})
+      p[k++] = {at(roi.ix0, roi.nx(), fx), at(roi.iy0, roi.ny(), fy)};
   for (double fy : {1.0 / 12, 11.0 / 12})
-    for (double fx : {1.0 / 12, 11.0 / 12}) p[k++] = {at(roi.ix0, roi.nx(), fx), at(roi.iy0, roi.ny(), fy)};
+    for (double fx : {1.0 / 12, 11.0 / 12})
+      p[k++] = {at(roi.ix0, roi.nx(), fx), at(roi.iy0, roi.ny(), fy)};
   return p;
 }
 
-uniformity_values uniformity_metrics(const std::vector<double>& cells, int nx, const cell_range& roi) {
+uniformity_values uniformity_metrics(const std::vector<double>& cells, int nx,
+                                     const cell_range& roi) {
   uniformity_values m;
   m.fill(nan);
   if (roi.nx() <= 0 || roi.ny() <= 0) return m;
@@ -153,11 +159,12 @@ uniformity_result uniformity_from_batches(const detector_counts& c, int nx,
   const split_result half = split_variance(c, nx, roi, 2, rng);
   const bool quarter_ok = B >= 4;
   const split_result quarter = quarter_ok ? split_variance(c, nx, roi, 4, rng) : half;
-  u.uncertainty = quarter_ok ? "variance of independent half samples, extrapolated from quarter samples (" +
-                                   std::to_string(split_partitions) + " random partitions of " +
-                                   std::to_string(B) + " photon batches)"
-                             : "variance of independent half samples of " + std::to_string(B) +
-                                   " photon batches";
+  u.uncertainty =
+      quarter_ok
+          ? "variance of independent half samples, extrapolated from quarter samples (" +
+                std::to_string(split_partitions) + " random partitions of " + std::to_string(B) +
+                " photon batches)"
+          : "variance of independent half samples of " + std::to_string(B) + " photon batches";
   // Photons in the dimmest cell of the ROI and of each sample-point set.
   double n_min = HUGE_VAL, n_min9 = HUGE_VAL, n_min13 = HUGE_VAL;
   for (int iy = roi.iy0; iy < roi.iy1; ++iy)
@@ -210,7 +217,9 @@ uniformity_result uniformity_from_cells(const std::vector<estimate>& cells, int 
 }
 
 // NaN stays a number inside nlohmann::json; make it null so readers see "undefined".
-nlohmann::json number_or_null(double x) { return std::isnan(x) ? nlohmann::json() : nlohmann::json(x); }
+nlohmann::json number_or_null(double x) {
+  return std::isnan(x) ? nlohmann::json() : nlohmann::json(x);
+}
 
 nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json& targets) {
   nlohmann::json j = nlohmann::json::object();
@@ -221,7 +230,8 @@ nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json&
     nlohmann::json m = {{"value", number_or_null(e.value)}, {"stderr", number_or_null(e.stderr_)}};
     if (targets.is_object() && targets.contains(name)) {
       const double t = targets[name].get<double>();
-      const bool pass = !std::isnan(e.value) && (uniformity_lower_is_better(i) ? e.value <= t : e.value >= t);
+      const bool pass =
+          !std::isnan(e.value) && (uniformity_lower_is_better(i) ? e.value <= t : e.value >= t);
       m["target"] = t;
       m["pass"] = pass;
       any_target = true;
@@ -236,7 +246,8 @@ nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json&
   return j;
 }
 
-nlohmann::json loss_breakdown_json(const photon_ledger& L, const std::vector<std::string>& materials,
+nlohmann::json loss_breakdown_json(const photon_ledger& L,
+                                   const std::vector<std::string>& materials,
                                    const std::vector<std::string>& media) {
   nlohmann::json j = nlohmann::json::object();
   if (L.emitted == 0) return j;

@@ -7,16 +7,17 @@
 // number of the example (Bonferroni at the suite's false-alarm rate, about 4.9 sigma for a
 // dozen numbers). An undefined metric (null) must stay undefined. A ledger channel that no
 // photon reached is not reported: missing on either side it counts as 0 +- 0.
-// Regenerate after an intended change: LIGHTGUIDE_UPDATE_GOLDEN=1 ./cli_tests --gtest_filter='golden*'
+// Regenerate after an intended change: LIGHTGUIDE_UPDATE_GOLDEN=1 ./cli_tests
+// --gtest_filter='golden*'
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <iomanip>
 #include <sstream>
 
 #include "tests/cli/cli_run.h"
@@ -66,8 +67,13 @@ void check_example(const std::string& example) {
       << " --seed " << seed << " (tests/cli/golden_test.cpp; empty value = undefined metric)\n"
       << "quantity,value,stderr\n";
     for (const auto& [k, v] : now)
-      o << k << ',' << (std::isnan(v.value) ? std::string() : (std::ostringstream() << std::setprecision(10) << v.value).str())
-        << ',' << (std::isnan(v.stderr_) ? std::string() : (std::ostringstream() << std::setprecision(10) << v.stderr_).str())
+      o << k << ','
+        << (std::isnan(v.value) ? std::string()
+                                : (std::ostringstream() << std::setprecision(10) << v.value).str())
+        << ','
+        << (std::isnan(v.stderr_)
+                ? std::string()
+                : (std::ostringstream() << std::setprecision(10) << v.stderr_).str())
         << '\n';
     std::ofstream(golden) << o.str();
     GTEST_SKIP() << "wrote " << golden;
@@ -100,20 +106,28 @@ void check_example(const std::string& example) {
     }
     const number& n = it->second;
     if (std::isnan(w.value) || std::isnan(n.value)) {
-      EXPECT_EQ(std::isnan(w.value), std::isnan(n.value)) << example << ": " << k << " golden " << w.value << ", now " << n.value;
+      EXPECT_EQ(std::isnan(w.value), std::isnan(n.value))
+          << example << ": " << k << " golden " << w.value << ", now " << n.value;
       continue;
     }
     const double sigma = std::sqrt(w.stderr_ * w.stderr_ + n.stderr_ * n.stderr_);
     EXPECT_LE(std::abs(n.value - w.value), z * sigma)
-        << example << ": " << k << " golden " << w.value << " +- " << w.stderr_ << ", now " << n.value
-        << " +- " << n.stderr_ << " (bound " << z << " sigma)";
+        << example << ": " << k << " golden " << w.value << " +- " << w.stderr_ << ", now "
+        << n.value << " +- " << n.stderr_ << " (bound " << z << " sigma)";
   }
   for (const auto& [k, n] : now)
-    EXPECT_TRUE(want.count(k)) << example << ": new quantity " << k << " (regenerate the golden file)";
+    EXPECT_TRUE(want.count(k)) << example << ": new quantity " << k
+                               << " (regenerate the golden file)";
 }
 
-TEST(golden, led_bar_graded_holes) { check_example("led_bar_graded_holes"); }
-TEST(golden, prism_light_pipe_led) { check_example("prism_light_pipe_led"); }
-TEST(golden, daylight_pipe_elbows) { check_example("daylight_pipe_elbows"); }
+TEST(golden, led_bar_graded_holes) {
+  check_example("led_bar_graded_holes");
+}
+TEST(golden, prism_light_pipe_led) {
+  check_example("prism_light_pipe_led");
+}
+TEST(golden, daylight_pipe_elbows) {
+  check_example("daylight_pipe_elbows");
+}
 
 }  // namespace

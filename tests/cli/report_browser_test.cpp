@@ -64,7 +64,8 @@ image decode_png(const std::string& f) {
     if (type == "IHDR") {
       im.w = int(be32(i + 8));
       im.h = int(be32(i + 12));
-      const int depth = uint8_t(f[i + 16]), colour = uint8_t(f[i + 17]), interlace = uint8_t(f[i + 20]);
+      const int depth = uint8_t(f[i + 16]), colour = uint8_t(f[i + 17]),
+                interlace = uint8_t(f[i + 20]);
       if (depth != 8 || interlace != 0 || (colour != 2 && colour != 6))
         throw std::runtime_error("unsupported PNG layout");
       channels = colour == 2 ? 3 : 4;
@@ -76,7 +77,8 @@ image decode_png(const std::string& f) {
   const size_t stride = size_t(im.w) * channels;
   std::vector<uint8_t> raw((stride + 1) * im.h);
   uLongf n = raw.size();
-  if (uncompress(raw.data(), &n, reinterpret_cast<const Bytef*>(idat.data()), idat.size()) != Z_OK ||
+  if (uncompress(raw.data(), &n, reinterpret_cast<const Bytef*>(idat.data()), idat.size()) !=
+          Z_OK ||
       n != raw.size())
     throw std::runtime_error("PNG data does not inflate");
   // Undo the per-row filters (PNG spec section 9).
@@ -89,9 +91,12 @@ image decode_png(const std::string& f) {
       const int a = x >= size_t(channels) ? row[x - channels] : 0, b = prev[x],
                 c = x >= size_t(channels) ? prev[x - channels] : 0;
       int pred = 0;
-      if (filter == 1) pred = a;
-      else if (filter == 2) pred = b;
-      else if (filter == 3) pred = (a + b) / 2;
+      if (filter == 1)
+        pred = a;
+      else if (filter == 2)
+        pred = b;
+      else if (filter == 3)
+        pred = (a + b) / 2;
       else if (filter == 4) {
         const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
         pred = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
@@ -123,7 +128,8 @@ struct render_result {
 };
 
 render_result render(const fs::path& page, const fs::path& work) {
-  const fs::path profile = work / "profile", png = work / (page.parent_path().filename().string() + ".png");
+  const fs::path profile = work / "profile",
+                 png = work / (page.parent_path().filename().string() + ".png");
   fs::remove_all(profile);
   fs::create_directories(profile);
   fs::remove(png);
@@ -134,8 +140,9 @@ render_result render(const fs::path& page, const fs::path& work) {
       " --disable-breakpad --disable-client-side-phishing-detection"
       " --disable-features=Translate,OptimizationHints,MediaRouter,SpellCheck"
       " '--host-resolver-rules=MAP * ~NOTFOUND' --enable-logging=stderr --v=0"
-      " --user-data-dir=" + profile.string() + " --window-size=1200,2000 --screenshot=" +
-      png.string() + " file://" + fs::absolute(page).string() + " 2>&1";
+      " --user-data-dir=" +
+      profile.string() + " --window-size=1200,2000 --screenshot=" + png.string() + " file://" +
+      fs::absolute(page).string() + " 2>&1";
   int code = 0;
   render_result r;
   r.log = shell_output("timeout 120 " + cmd, &code);
@@ -146,8 +153,10 @@ render_result render(const fs::path& page, const fs::path& work) {
     if (line.find(":CONSOLE") != std::string::npos || line.find("net::ERR") != std::string::npos ||
         (line.find("ERROR:") != std::string::npos && !harmless(line)))
       r.problems.push_back(line);
-  if (fs::exists(png)) r.shot = decode_png(read_all(png));
-  else r.problems.push_back("no screenshot written");
+  if (fs::exists(png))
+    r.shot = decode_png(read_all(png));
+  else
+    r.problems.push_back("no screenshot written");
   return r;
 }
 
@@ -164,15 +173,17 @@ void expect_not_blank(const image& im, const std::string& what) {
   EXPECT_GT(double(ink) / im.rgba.size(), 0.02) << what << ": share of non-white pixels";
 }
 
-bool have_chromium() { return shell_output("command -v chromium").find("chromium") != std::string::npos; }
+bool have_chromium() {
+  return shell_output("command -v chromium").find("chromium") != std::string::npos;
+}
 
 class report_browser : public ::testing::Test {
  protected:
   void SetUp() override {
     const char* off = std::getenv("LIGHTGUIDE_NO_BROWSER");
     if (off && std::string(off) == "1") GTEST_SKIP() << "LIGHTGUIDE_NO_BROWSER=1";
-    ASSERT_TRUE(have_chromium())
-        << "chromium is not installed: run scripts/install-deps.sh (or set LIGHTGUIDE_NO_BROWSER=1 to skip)";
+    ASSERT_TRUE(have_chromium()) << "chromium is not installed: run scripts/install-deps.sh (or "
+                                    "set LIGHTGUIDE_NO_BROWSER=1 to skip)";
   }
 };
 
@@ -183,7 +194,8 @@ TEST_F(report_browser, run_and_compare_pages_render_without_errors) {
   j["solver"] = {{"method", "forward"}, {"photons", 20000}};
   j["variants"] = {{{"name", "low"}, {"set", {{"/detectors/0/center", {0, 0, -50}}}}}};
   std::ofstream(dir / "spec.json") << j.dump(2);
-  auto r = lg::test::run_lightguide("compare " + (dir / "spec.json").string() + " -o " + (dir / "out").string());
+  auto r = lg::test::run_lightguide("compare " + (dir / "spec.json").string() + " -o " +
+                                    (dir / "out").string());
   ASSERT_EQ(r.code, 0) << r.out;
   for (const fs::path& page : {dir / "out" / "base" / "report.html", dir / "out" / "report.html"}) {
     SCOPED_TRACE(page.string());
@@ -191,7 +203,8 @@ TEST_F(report_browser, run_and_compare_pages_render_without_errors) {
     for (const char* external : {"src=", "href=", "url(", "@import", "<script", "<link"})
       EXPECT_EQ(html.find(external), std::string::npos) << external;
     const render_result shot = render(page, dir);
-    EXPECT_TRUE(shot.problems.empty()) << ::testing::PrintToString(shot.problems) << "\n" << shot.log;
+    EXPECT_TRUE(shot.problems.empty()) << ::testing::PrintToString(shot.problems) << "\n"
+                                       << shot.log;
     expect_not_blank(shot.shot, page.string());
   }
 }
@@ -200,7 +213,8 @@ TEST_F(report_browser, console_errors_are_caught) {
   const fs::path dir = lg::test::fresh_dir("browser", "broken");
   fs::create_directories(dir / "broken");
   std::ofstream(dir / "broken" / "page.html")
-      << "<!DOCTYPE html><html><body><p>broken</p><script>console.error('boom'); no_such_function();"
+      << "<!DOCTYPE html><html><body><p>broken</p><script>console.error('boom'); "
+         "no_such_function();"
          "</script></body></html>";
   const render_result shot = render(dir / "broken" / "page.html", dir);
   EXPECT_GE(shot.problems.size(), 2u) << shot.log;

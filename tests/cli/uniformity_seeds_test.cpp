@@ -21,7 +21,8 @@ namespace {
 
 constexpr int seeds = 60;
 constexpr int scenes = 2;
-const char* metrics[] = {"efficiency", "min_over_max", "min_over_mean", "cv", "nine_point", "thirteen_point"};
+const char* metrics[] = {"efficiency", "min_over_max", "min_over_mean",
+                         "cv",         "nine_point",   "thirteen_point"};
 constexpr int metric_count = 6;
 
 void expect_errors_match_spread(const json& spec, const std::string& name) {
@@ -29,9 +30,9 @@ void expect_errors_match_spread(const json& spec, const std::string& name) {
   std::ofstream(dir / "spec.json") << spec.dump(2);
   std::vector<double> v[metric_count], se2[metric_count];
   for (int s = 1; s <= seeds; ++s) {
-    const auto r = lg::test::run_lightguide("run " + (dir / "spec.json").string() + " -o " +
-                                            (dir / "out").string() + " --quiet --seed " +
-                                            std::to_string(s));
+    const auto r =
+        lg::test::run_lightguide("run " + (dir / "spec.json").string() + " -o " +
+                                 (dir / "out").string() + " --quiet --seed " + std::to_string(s));
     ASSERT_EQ(r.code, 0) << r.out;
     std::ifstream in(dir / "out" / "summary.json");
     const json d = json::parse(in)["detectors"]["floor"];
@@ -55,7 +56,8 @@ void expect_errors_match_spread(const json& spec, const std::string& name) {
     const double p = lg::test::chi_square_p_value(chi2, seeds - 1);
     EXPECT_GT(2.0 * std::min(p, 1.0 - p), alpha)
         << name << " " << metrics[i] << ": spread over seeds " << std::sqrt(ss / (seeds - 1))
-        << ", mean reported stderr " << std::sqrt(mse) << " (chi2 " << chi2 << ", dof " << seeds - 1 << ")";
+        << ", mean reported stderr " << std::sqrt(mse) << " (chi2 " << chi2 << ", dof " << seeds - 1
+        << ")";
   }
 }
 
@@ -67,14 +69,22 @@ TEST(uniformity_seeds, point_over_plane_errors_match_spread) {
 }
 
 TEST(uniformity_seeds, evenly_lit_plane_errors_match_spread) {
-  const json j = {
-      {"name", "collimated beam filling a plane"},
-      {"geometry", json::array()},
-      {"sources", {{{"type", "collimated_disc"}, {"flux_lm", 100}, {"center", {0, 0, 50}},
-                    {"direction", {0, 0, -1}}, {"radius", 150}}}},
-      {"detectors", {{{"id", "floor"}, {"type", "irradiance_plane"}, {"center", {0, 0, 0}},
-                      {"normal", {0, 0, 1}}, {"size", {200, 200}}, {"cells", {10, 10}}}}},
-      {"solver", {{"method", "forward"}, {"photons", 100000}}}};  // 566 photons a cell
+  const json j = {{"name", "collimated beam filling a plane"},
+                  {"geometry", json::array()},
+                  {"sources",
+                   {{{"type", "collimated_disc"},
+                     {"flux_lm", 100},
+                     {"center", {0, 0, 50}},
+                     {"direction", {0, 0, -1}},
+                     {"radius", 150}}}},
+                  {"detectors",
+                   {{{"id", "floor"},
+                     {"type", "irradiance_plane"},
+                     {"center", {0, 0, 0}},
+                     {"normal", {0, 0, 1}},
+                     {"size", {200, 200}},
+                     {"cells", {10, 10}}}}},
+                  {"solver", {{"method", "forward"}, {"photons", 100000}}}};  // 566 photons a cell
   expect_errors_match_spread(j, "even");
 }
 
