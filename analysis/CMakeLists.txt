@@ -1,4 +1,5 @@
 add_library(lightguide_analysis
+  axial_emission.cpp
   compare_report.cpp
   detector_stats.cpp
   grid_map.cpp

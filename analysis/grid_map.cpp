@@ -13,7 +13,7 @@ std::vector<double> grid_map::top_down_values() const {
   return v;
 }
 
-grid_map plane_map(const irradiance_plane& d, std::vector<estimate> cells) {
+grid_map detector_map(const irradiance_detector& d, std::vector<estimate> cells) {
   grid_map m;
   m.nx = d.nx;
   m.ny = d.ny;

@@ -21,7 +21,8 @@ struct grid_map {
   std::vector<double> top_down_values() const;
 };
 
-grid_map plane_map(const irradiance_plane& d, std::vector<estimate> cells);
+// Any detector shape: cells in its local frame (a cylinder unrolled: x axial, y arc length).
+grid_map detector_map(const irradiance_detector& d, std::vector<estimate> cells);
 
 // Parses a detector CSV as run writes it (`#` lines, a header, then rows of
 // coord1,coord2,value,stderr with coord1 varying fastest) into an nx x ny map; axis names come

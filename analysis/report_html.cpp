@@ -62,14 +62,14 @@ std::string report_html(const run_record& r, const run_report& rep) {
           << "</p>\n";
     }
     for (size_t i = 0; i < rep.detectors.size(); ++i) {
-      const irradiance_plane& d = r.detectors[i];
-      const grid_map m = plane_map(d, rep.detectors[i].cell_lux);
+      const irradiance_detector& d = r.detectors[i];
+      const grid_map m = detector_map(d, rep.detectors[i].cell_lux);
       svg_heatmap(h, d.id + " (illuminance, lux)", "lux", m.top_down_values(), m.nx, m.ny);
     }
     h << "<h2>Profiles</h2>\n<p>Illuminance along each detector axis: the mean over the other "
          "axis and the centre line, bands &plusmn;1 standard error (also in ID_profile.csv).</p>\n";
     for (size_t i = 0; i < rep.detectors.size(); ++i) {
-      const auto p = grid_profiles(plane_map(r.detectors[i], rep.detectors[i].cell_lux));
+      const auto p = grid_profiles(detector_map(r.detectors[i], rep.detectors[i].cell_lux));
       for (const axis_profile& a : p)
         svg_line_chart(h, r.detectors[i].id + " along " + a.axis, a.axis + " (mm)", "illuminance (lux)",
                        {profile_series("mean over " + a.across, a.position, a.mean),
