@@ -1,8 +1,14 @@
 add_library(lightguide_analysis
   axial_emission.cpp
+  compare_report.cpp
   detector_stats.cpp
+  grid_map.cpp
+  html_text.cpp
+  profile.cpp
   report_html.cpp
   results.cpp
+  svg_chart.cpp
+  svg_heatmap.cpp
   uniformity.cpp
 )
 target_include_directories(lightguide_analysis PUBLIC ${PROJECT_SOURCE_DIR})

@@ -10,9 +10,11 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-double ratio(double a, double b) { return b > 0.0 ? a / b : nan; }
+double ratio(double a, double b) {
+  return b > 0.0 ? a / b : nan;
+}
 
-// Standard error of replicates: jackknife (scale (B-1)/B) or bootstrap (scale 1/(R-1)).
+// Standard error of bootstrap replicates: sqrt(scale * sum of squared deviations).
 double spread(const std::vector<double>& x, double scale) {
   if (x.size() < 2) return 0.0;
   double mean = 0.0;
@@ -21,6 +23,54 @@ double spread(const std::vector<double>& x, double scale) {
   double ss = 0.0;
   for (double v : x) ss += (v - mean) * (v - mean);
   return std::sqrt(ss * scale);
+}
+
+constexpr int split_partitions = 64;
+
+// Mean over random partitions of the batches into g equal groups of per = floor(B / g) batches
+// (a remainder left out) of the groups' sample variance of each metric times per / B: an
+// estimate of Var(metric at n photons) * n / N for groups of n = N per / B photons. Partitions
+// where a group's metric is undefined are skipped for that metric.
+struct split_result {
+  uniformity_values var;
+  std::array<bool, uniformity_metric_count> all_zero;  // the metric was 0 in every group
+};
+split_result split_variance(const detector_counts& c, int nx, const cell_range& roi, int g,
+                            std::mt19937_64& rng) {
+  const int B = c.batches, per = B / g;
+  std::vector<int> order(B);
+  for (int b = 0; b < B; ++b) order[b] = b;
+  std::array<double, uniformity_metric_count> sum{};
+  std::array<int, uniformity_metric_count> used{};
+  split_result r;
+  r.all_zero.fill(true);
+  std::vector<uniformity_values> m(g);
+  std::vector<double> cells(c.cells);
+  for (int p = 0; p < split_partitions; ++p) {
+    std::shuffle(order.begin(), order.end(), rng);
+    for (int k = 0; k < g; ++k) {
+      std::fill(cells.begin(), cells.end(), 0.0);
+      for (int j = k * per; j < (k + 1) * per; ++j)
+        for (int q = 0; q < c.cells; ++q)
+          cells[q] += double(c.counts[size_t(order[j]) * c.cells + q]);
+      m[k] = uniformity_metrics(cells, nx, roi);
+    }
+    for (int i = 0; i < uniformity_metric_count; ++i) {
+      double mean = 0.0, ss = 0.0;
+      bool defined = true;
+      for (const auto& x : m) {
+        mean += x[i] / g;
+        defined = defined && !std::isnan(x[i]);
+        r.all_zero[i] = r.all_zero[i] && x[i] == 0.0;
+      }
+      if (!defined) continue;
+      for (const auto& x : m) ss += (x[i] - mean) * (x[i] - mean);
+      sum[i] += ss / (g - 1) * per / B;
+      ++used[i];
+    }
+  }
+  for (int i = 0; i < uniformity_metric_count; ++i) r.var[i] = used[i] ? sum[i] / used[i] : nan;
+  return r;
 }
 
 }  // namespace
@@ -55,13 +105,16 @@ std::array<std::array<int, 2>, 13> uniformity_points(const cell_range& roi) {
   std::array<std::array<int, 2>, 13> p{};
   int k = 0;
   for (double fy : {1.0 / 6, 0.5, 5.0 / 6})
-    for (double fx : {1.0 / 6, 0.5, 5.0 / 6}) p[k++] = {at(roi.ix0, roi.nx(), fx), at(roi.iy0, roi.ny(), fy)};
+    for (double fx : {1.0 / 6, 0.5, 5.0 / 6})
+      p[k++] = {at(roi.ix0, roi.nx(), fx), at(roi.iy0, roi.ny(), fy)};
   for (double fy : {1.0 / 12, 11.0 / 12})
-    for (double fx : {1.0 / 12, 11.0 / 12}) p[k++] = {at(roi.ix0, roi.nx(), fx), at(roi.iy0, roi.ny(), fy)};
+    for (double fx : {1.0 / 12, 11.0 / 12})
+      p[k++] = {at(roi.ix0, roi.nx(), fx), at(roi.iy0, roi.ny(), fy)};
   return p;
 }
 
-uniformity_values uniformity_metrics(const std::vector<double>& cells, int nx, const cell_range& roi) {
+uniformity_values uniformity_metrics(const std::vector<double>& cells, int nx,
+                                     const cell_range& roi) {
   uniformity_values m;
   m.fill(nan);
   if (roi.nx() <= 0 || roi.ny() <= 0) return m;
@@ -97,29 +150,44 @@ uniformity_result uniformity_from_batches(const detector_counts& c, int nx,
   uniformity_result u;
   u.roi = roi;
   const int B = c.batches;
-  u.uncertainty = "jackknife over " + std::to_string(B) + " photon batches";
   std::vector<double> total(c.cells, 0.0);
   for (int b = 0; b < B; ++b)
     for (int k = 0; k < c.cells; ++k) total[k] += double(c.counts[size_t(b) * c.cells + k]);
   const uniformity_values full = uniformity_metrics(total, nx, roi);
-  // Batches hold different photon counts when N is not a multiple of B: normalise per photon.
-  uint64_t n_total = 0;
-  for (uint64_t n : batch_photons) n_total += n;
-  std::vector<std::vector<double>> reps(uniformity_metric_count);
-  std::vector<double> cells(c.cells);
-  for (int b = 0; b < B; ++b) {
-    const double n_rest = double(n_total - batch_photons[b]);
-    if (n_rest <= 0) continue;
-    for (int k = 0; k < c.cells; ++k)
-      cells[k] = (total[k] - double(c.counts[size_t(b) * c.cells + k])) / n_rest;
-    const uniformity_values m = uniformity_metrics(cells, nx, roi);
-    for (int i = 0; i < uniformity_metric_count; ++i) reps[i].push_back(m[i]);
+  // Fixed seed: the partitions are part of the estimator, so results stay reproducible.
+  std::mt19937_64 rng(0x9e3779b97f4a7c15ull);
+  const split_result half = split_variance(c, nx, roi, 2, rng);
+  const bool quarter_ok = B >= 4;
+  const split_result quarter = quarter_ok ? split_variance(c, nx, roi, 4, rng) : half;
+  u.uncertainty =
+      quarter_ok
+          ? "variance of independent half samples, extrapolated from quarter samples (" +
+                std::to_string(split_partitions) + " random partitions of " + std::to_string(B) +
+                " photon batches)"
+          : "variance of independent half samples of " + std::to_string(B) + " photon batches";
+  // Photons in the dimmest cell of the ROI and of each sample-point set.
+  double n_min = HUGE_VAL, n_min9 = HUGE_VAL, n_min13 = HUGE_VAL;
+  for (int iy = roi.iy0; iy < roi.iy1; ++iy)
+    for (int ix = roi.ix0; ix < roi.ix1; ++ix) n_min = std::min(n_min, total[size_t(iy) * nx + ix]);
+  if (roi.nx() > 0 && roi.ny() > 0) {
+    const auto pts = uniformity_points(roi);
+    for (int k = 0; k < 13; ++k) {
+      n_min13 = std::min(n_min13, total[size_t(pts[k][1]) * nx + pts[k][0]]);
+      if (k == 8) n_min9 = n_min13;
+    }
   }
+  const double dimmest[uniformity_metric_count] = {n_min, n_min, nan, n_min9, n_min13};
   for (int i = 0; i < uniformity_metric_count; ++i) {
     u.metrics[i].value = full[i];
-    const double n = double(reps[i].size());
-    u.metrics[i].stderr_ = std::isnan(full[i]) ? nan : spread(reps[i], (n - 1) / n);
+    double v = half.var[i] + std::max(0.0, half.var[i] - quarter.var[i]);
+    if (half.all_zero[i] && full[i] > 0.0 && dimmest[i] > 0.0) v = full[i] * full[i] / dimmest[i];
+    u.metrics[i].stderr_ = std::isnan(full[i]) ? nan : std::sqrt(v);
   }
+  if (n_min < low_count_photons)
+    u.warning = "the dimmest cell holds " + std::to_string(uint64_t(n_min)) + " photons (< " +
+                std::to_string(low_count_photons) +
+                "): min-based metrics are noise-dominated and biased low; trace more photons";
+  (void)batch_photons;  // the metrics are scale-free: group sums need no normalisation
   return u;
 }
 
@@ -149,7 +217,9 @@ uniformity_result uniformity_from_cells(const std::vector<estimate>& cells, int 
 }
 
 // NaN stays a number inside nlohmann::json; make it null so readers see "undefined".
-nlohmann::json number_or_null(double x) { return std::isnan(x) ? nlohmann::json() : nlohmann::json(x); }
+nlohmann::json number_or_null(double x) {
+  return std::isnan(x) ? nlohmann::json() : nlohmann::json(x);
+}
 
 nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json& targets) {
   nlohmann::json j = nlohmann::json::object();
@@ -160,7 +230,8 @@ nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json&
     nlohmann::json m = {{"value", number_or_null(e.value)}, {"stderr", number_or_null(e.stderr_)}};
     if (targets.is_object() && targets.contains(name)) {
       const double t = targets[name].get<double>();
-      const bool pass = !std::isnan(e.value) && (uniformity_lower_is_better(i) ? e.value <= t : e.value >= t);
+      const bool pass =
+          !std::isnan(e.value) && (uniformity_lower_is_better(i) ? e.value <= t : e.value >= t);
       m["target"] = t;
       m["pass"] = pass;
       any_target = true;
@@ -171,10 +242,12 @@ nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json&
   j["roi_cells"] = {u.roi.ix0, u.roi.iy0, u.roi.ix1, u.roi.iy1};
   j["uncertainty"] = u.uncertainty;
   if (any_target) j["pass"] = all_pass;
+  if (!u.warning.empty()) j["warning"] = u.warning;
   return j;
 }
 
-nlohmann::json loss_breakdown_json(const photon_ledger& L, const std::vector<std::string>& materials,
+nlohmann::json loss_breakdown_json(const photon_ledger& L,
+                                   const std::vector<std::string>& materials,
                                    const std::vector<std::string>& media) {
   nlohmann::json j = nlohmann::json::object();
   if (L.emitted == 0) return j;

@@ -12,10 +12,25 @@
 // A metric is NaN (null in JSON) when its denominator is zero (an unlit ROI).
 //
 // Uncertainties:
-//   forward tracer: delete-one-batch jackknife over the independent photon batches,
-//     var = (B-1)/B * sum_b (m_(-b) - mean)^2, where m_(-b) is the metric of all photons but
-//     batch b. Unlike recomputing the metric per batch, each replicate sees (B-1)/B of the
-//     photons, so the bias of min and max under noise barely differs from the full estimate.
+//   forward tracer: from independent sub-samples of the photon batches. Split the B batches
+//     at random into two halves, compute each metric on each half (N/2 photons each, disjoint,
+//     so independent): (m_a - m_b)^2 / 4 estimates Var(m at N/2) / 2, averaged over 64
+//     partitions. Quarters (N/4 photons) give Var(m at N/4) / 4 the same way. Both equal
+//     Var(m at N) when the metric's standard error scales as 1/sqrt(N), as it does for a
+//     smooth metric and for a minimum over many equally lit cells; in between (a few cells
+//     competing for the minimum, gaps comparable to the noise) fewer cells compete as N grows
+//     and the scaled variance rises, so the estimate extrapolates one halving further:
+//     var = v_half + max(0, v_half - v_quarter). With fewer than 4 batches, v_half alone.
+//     Why not the delete-one-batch jackknife (used before): min and max are not smooth
+//     functions of the cell means, and the jackknife overstated their errors up to 2x on
+//     evenly lit or sparse grids (min over near-equal cells switching cell between
+//     replicates), which tests/analysis/uniformity_test.cpp and tests/cli/uniformity_seeds_test.cpp
+//     now check against the spread over seeds.
+//     Few photons in the dimmest cell: below low_count_photons (25, i.e. a 20 % Poisson
+//     error on that cell alone) the min-based metrics are noise-dominated and biased low; the
+//     result carries a warning. When every sub-sample's dimmest cell is empty but the full
+//     sample's is not, the split variance is 0 and a min-based metric's standard error is
+//     taken as its value / sqrt(photons in its dimmest cell), that cell's Poisson error.
 //   sppm / path: parametric bootstrap from the per-cell standard errors (cells drawn as
 //     independent normals, fixed seed, 200 replicates). SPPM kernels share photons between
 //     neighbouring cells, so this ignores their correlation.
@@ -35,6 +50,7 @@
 namespace lg {
 
 inline constexpr int uniformity_metric_count = 5;
+inline constexpr int low_count_photons = 25;
 inline constexpr std::array<const char*, uniformity_metric_count> uniformity_metric_names = {
     "min_over_max", "min_over_mean", "cv", "nine_point", "thirteen_point"};
 // Index of a metric name, or -1.
@@ -65,9 +81,10 @@ struct uniformity_result {
   cell_range roi;
   std::array<estimate, uniformity_metric_count> metrics;
   std::string uncertainty;  // how the standard errors were obtained
+  std::string warning;      // set when the dimmest ROI cell holds too few photons (forward)
 };
 
-// Forward tracer: from per-batch cell counts (jackknife over batches).
+// Forward tracer: from per-batch cell counts (split-sample variance over batches).
 uniformity_result uniformity_from_batches(const detector_counts& c, int nx,
                                           const std::vector<uint64_t>& batch_photons,
                                           const cell_range& roi);
@@ -75,7 +92,8 @@ uniformity_result uniformity_from_batches(const detector_counts& c, int nx,
 uniformity_result uniformity_from_cells(const std::vector<estimate>& cells, int nx,
                                         const cell_range& roi, uint64_t seed = 1);
 
-// summary.json object: {metric: {value, stderr[, target, pass]}, roi_cells, uncertainty[, pass]}.
+// summary.json object: {metric: {value, stderr[, target, pass]}, roi_cells, uncertainty[, pass]
+// [, warning]}.
 // targets is the detector's "uniformity_targets" object (or null).
 nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json& targets);
 

@@ -35,6 +35,8 @@ void print_uniformity(const run_report& rep) {
       std::printf(" %19s", cell);
     }
     std::printf("\n");
+    if (u.contains("warning"))
+      std::printf("  %-20s warning: %s\n", "", u["warning"].get<std::string>().c_str());
   }
 }
 void print_table(const run_record& r, const run_report& rep, const std::string& dir) {
