@@ -19,23 +19,24 @@ double irradiance_detector::cell_area_mm2() const {
   return (width / nx) * facet_width * (f / ny);
 }
 
+double irradiance_detector::facet_mid_azimuth(double y) const {
+  const int f = facets();
+  const int j = std::clamp(int((y / radius + pi) / (2.0 * pi) * f), 0, f - 1);
+  return -pi + (j + 0.5) * 2.0 * pi / f;
+}
+
 vec3 irradiance_detector::surface_point(double x, double y) const {
   if (shape == detector_shape::plane) return center + x * right_axis() + y * up_axis();
-  const int f = facets();
   const double phi = y / radius;
-  const int j = std::clamp(int((phi + pi) / (2.0 * pi) * f), 0, f - 1);
-  const double mid = -pi + (j + 0.5) * 2.0 * pi / f;
   // Radius of the flat facet (vertices on the circle) in the direction phi.
-  const double rho = radius * std::cos(pi / f) / std::cos(phi - mid);
+  const double rho = radius * std::cos(pi / facets()) / std::cos(phi - facet_mid_azimuth(y));
   return center + x * normal.normalized() +
          rho * (std::cos(phi) * up_axis() + std::sin(phi) * side_axis());
 }
 
 vec3 irradiance_detector::front_normal(double, double y) const {
   if (shape == detector_shape::plane) return normal.normalized();
-  const int f = facets();
-  const int j = std::clamp(int((y / radius + pi) / (2.0 * pi) * f), 0, f - 1);
-  const double mid = -pi + (j + 0.5) * 2.0 * pi / f;
+  const double mid = facet_mid_azimuth(y);
   return -(std::cos(mid) * up_axis() + std::sin(mid) * side_axis());
 }
 

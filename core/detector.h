@@ -52,6 +52,9 @@ struct irradiance_detector {
   // The surface as triangles with normals on the front side.
   triangle_mesh mesh() const;
   std::string to_string() const;
+
+ private:
+  double facet_mid_azimuth(double y) const;  // cylinder: centre azimuth of the facet at arc y
 };
 
 // A detector's frame resolved once, so the photon loop finds a hit's cell without building

@@ -128,10 +128,6 @@ trace_result empty_trace_result(const scene& s, int batches) {
 }
 
 void merge_results(trace_result& into, const trace_result& more, double total_flux_lm) {
-  if (into.batch_photons.empty()) {
-    into = more;
-    return;
-  }
   into.ledger.merge(more.ledger);
   for (size_t b = 0; b < into.batch_photons.size(); ++b) into.batch_photons[b] += more.batch_photons[b];
   for (size_t d = 0; d < into.detectors.size(); ++d)

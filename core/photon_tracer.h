@@ -66,7 +66,8 @@ trace_result trace_photons(const scene& s, const trace_settings& settings);
 // A result of no photons with the tallies shaped for scene s.
 trace_result empty_trace_result(const scene& s, int batches);
 
-// Adds the photons of `more` (a later photon range of the same run) to `into`. The counts are
+// Adds the photons of `more` (a later photon range of the same run) to `into`, shaped alike
+// (start from empty_trace_result). The counts are
 // integers, so tracing a run in pieces gives exactly the tallies of tracing it at once.
 void merge_results(trace_result& into, const trace_result& more, double total_flux_lm);
 

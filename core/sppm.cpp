@@ -382,13 +382,17 @@ class sppm_solver {
     return v;
   }
 
-  static trace_result to_result(const tallies& t) {
+  // The photon tallies of every pass so far: those before a resume plus each thread's.
+  static trace_result photons_so_far(const tallies& base,
+                                     tbb::enumerable_thread_specific<tallies>& local) {
+    tallies total = base;
+    for (const tallies& t : local) total.merge(t);
     trace_result r;
-    r.batches = int(t.batch_photons.size());
-    r.batch_photons = t.batch_photons;
-    r.ledger = t.ledger;
-    r.detectors = t.detectors;
-    r.segments = t.segments;
+    r.batches = int(total.batch_photons.size());
+    r.batch_photons = std::move(total.batch_photons);
+    r.ledger = std::move(total.ledger);
+    r.detectors = std::move(total.detectors);
+    r.segments = total.segments;
     return r;
   }
 
@@ -399,9 +403,7 @@ class sppm_solver {
     for (const point_stats* ps : all_stats())
       s.statistics.insert(s.statistics.end(), {ps->r2, ps->n, ps->cone_r2, ps->cone_omc,
                                                ps->cone_n, ps->sum, ps->sum2});
-    tallies total = base;
-    for (const tallies& t : local) total.merge(t);
-    s.photons = to_result(total);
+    s.photons = photons_so_far(base, local);
     return s;
   }
 
@@ -463,17 +465,11 @@ class sppm_solver {
         mean_err(stats_[camera_offset_[c] + k], img.value[k], img.stderr_[k]);
       res.cameras.push_back(std::move(img));
     }
-    tallies total = base;
-    for (const tallies& t : local) total.merge(t);
     trace_result& pr = res.photons;
-    pr.photon_flux_lm = s_.total_flux_lm() / double(std::max<uint64_t>(1, total.ledger.emitted));
+    pr = photons_so_far(base, local);
+    pr.photon_flux_lm = s_.total_flux_lm() / double(std::max<uint64_t>(1, pr.ledger.emitted));
     pr.photons_requested = uint64_t(st_.passes) * st_.photons_per_pass;
     pr.complete = res.complete;
-    pr.batches = st_.batches;
-    pr.batch_photons = std::move(total.batch_photons);
-    pr.ledger = std::move(total.ledger);
-    pr.detectors = std::move(total.detectors);
-    pr.segments = total.segments;
     res.initial_radius_mm = r0_;
     res.initial_cone_deg = theta0_;
   }

@@ -10,9 +10,7 @@
 
 namespace lg {
 
+// Needs a committed scene (it casts rays through it).
 std::vector<std::string> scene_warnings(const scene& s);
-
-// Ray-parity point-in-mesh test for a closed mesh (exact enough away from the surface).
-bool point_inside_closed_mesh(const triangle_mesh& m, const vec3& p);
 
 }  // namespace lg
