@@ -9,9 +9,11 @@ add_library(lightguide_core
   materials/lambertian.cpp
   materials/mirror.cpp
   mesh.cpp
+  path_sampler.cpp
   path_tracer.cpp
   photon_tracer.cpp
   png_image.cpp
+  sampler.cpp
   sampling.cpp
   scene.cpp
   shapes.cpp

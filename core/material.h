@@ -8,6 +8,7 @@
 
 #include "core/math.h"
 #include "core/rng.h"
+#include "core/sampler.h"
 
 namespace lg {
 
@@ -25,6 +26,9 @@ struct scatter_result {
   scatter_kind kind = scatter_kind::absorbed;
   vec3 dir = vec3::Zero();  // new travel direction (unit) unless absorbed
   bool specular = false;    // true for mirror reflection and Fresnel reflection/refraction
+  // Probability of surviving the event, apart from the choice between specular branches
+  // (a mirror's R); the photon's path density carries it, which MIS weights need.
+  double survival = 1.0;
 };
 
 // What an eye (importance) path does at a surface. Radiance flows against the path, so
@@ -35,6 +39,10 @@ struct eye_scatter {
   vec3 dir = vec3::Zero();  // specular continuation direction
   bool transmitted = false;
   double weight = 0.0;
+  // The loss part of a specular weight (a mirror's R), without the radiance scaling (n1/n2)^2.
+  double survival = 1.0;
+  // The branch was picked at random (a Fresnel split, a partly diffuse mirror).
+  bool chosen = false;
 };
 
 class material {
@@ -43,8 +51,9 @@ class material {
   // Photon (forward) interaction, sampled analogously.
   virtual scatter_result sample(const interaction& it, pcg32& rng) const = 0;
   // Eye path interaction: picks the specular branch or the diffuse end, each with its weight
-  // divided by the probability of picking it.
-  virtual eye_scatter sample_eye(const interaction& it, pcg32& rng) const = 0;
+  // divided by the probability of picking it. A random decision draws from the stream's next
+  // (stratified) dimension; deterministic ones (TIR, a plain mirror) draw nothing.
+  virtual eye_scatter sample_eye(const interaction& it, sample_stream& u) const = 0;
   // A dielectric is a smooth interface between media; its ior and absorption describe the
   // medium inside the closed solid that uses it.
   virtual bool is_dielectric() const { return false; }

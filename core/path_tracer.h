@@ -1,9 +1,8 @@
-// A plain eye path tracer with next-event estimation, for comparison with SPPM (method
-// "path"). Paths follow specular surfaces, sample Lambertian lobes by their cosine and connect
-// every diffuse vertex to a light by a shadow ray; emission is counted directly only at the
-// end of a purely specular chain (the light sample covers it otherwise). It cannot connect a
-// light through glass or mirrors: the paths light guides live on are left to chance, which is
-// why SPPM exists.
+// The eye path tracer with next-event estimation (method "path"; core/path_sampler.h has the
+// path itself). Each point (detector cell, camera pixel) draws its samples from one stratified
+// sequence (core/sampler.h), sample p * samples_per_pass + j in pass p, so results depend only
+// on the seed. It cannot connect a light through glass or mirrors at a diffuse vertex: such
+// paths are left to chance, which is what photon merging is for.
 #pragma once
 
 #include <atomic>

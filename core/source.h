@@ -36,16 +36,17 @@ class source {
   // Luminance of the emitting side in cd/m^2 (lm per m^2 per sr); 0 for point and beam sources.
   virtual double luminance_cd_m2() const { return 0.0; }
 
-  // For next-event estimation. Area sources: a point y uniformly on the emitting area with its
-  // emitting-side normal, and the area density (1/mm^2). Point sources: y = the position,
-  // normal zero, and intensity_cd receives the intensity. Beams: false.
+  // For next-event estimation, from two uniforms in [0, 1). Area sources: a point y uniformly
+  // on the emitting area with its emitting-side normal, and the area density (1/mm^2). Point
+  // sources: y = the position, normal zero, and intensity_cd receives the intensity. Beams:
+  // false.
   struct emitter_sample {
     vec3 y = vec3::Zero();
     vec3 n = vec3::Zero();
     double pdf_area = 0.0;
     double intensity_cd = 0.0;
   };
-  virtual bool sample_emitter(pcg32& rng, emitter_sample& out) const { return false; }
+  virtual bool sample_emitter_at(double u1, double u2, emitter_sample& out) const { return false; }
 
  private:
   double flux_lm_;

@@ -245,14 +245,19 @@ class sppm_solver {
       const auto& cam = s_.cameras()[c];
       if (k < camera_offset_[c] || k >= camera_offset_[c] + size_t(cam.pixel_count())) continue;
       const int pixel = int(k - camera_offset_[c]);
-      const double px = pixel % cam.width + rng.uniform(), py = pixel / cam.width + rng.uniform();
-      trace_eye(cam.position, cam.ray_direction(px, py), camera_media_[c], stats_[k], rng, e);
+      sample_stream u(st_.seed, k, uint64_t(pass));
+      const auto [jx, jy] = u.get2d();
+      const auto [lu, lv] = u.get2d();
+      const bool meter = cam.kind == camera_kind::meter;
+      const camera_ray ray = cam.generate_ray(meter ? jx : pixel % cam.width + jx,
+                                              meter ? jy : pixel / cam.width + jy, lu, lv);
+      trace_eye(ray.o, ray.d, camera_media_[c], stats_[k], u, e);
       return e;
     }
     return e;
   }
 
-  void trace_eye(vec3 o, vec3 d, media_stack media, const point_stats& ps, pcg32& rng,
+  void trace_eye(vec3 o, vec3 d, media_stack media, const point_stats& ps, sample_stream& rng,
                  eye_result& e) const {
     double beta = 1.0;
     int depth = 0;  // specular vertices so far

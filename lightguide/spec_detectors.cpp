@@ -17,8 +17,16 @@
 //     the middle and y = arc length from azimuth 0 (towards axis x up), see core/detector.h.
 //   luminance_camera: id (string); position (vec3, mm); look_at (vec3, mm); up (vec3,
 //     [0,1,0]); fov_deg (deg, 40, (0, 170)): full vertical field of view; pixels ([w, h],
-//     [1, 4096] each). A pinhole camera estimating luminance (cd/m^2) per pixel; needs the
-//     sppm or path solver.
+//     [1, 4096] each); aperture_radius_mm (mm, 0, >= 0): a thin lens of this radius, 0 = a
+//     pinhole; focus_distance_mm (mm, required with a lens, > 0): the plane in focus, along
+//     the viewing direction. Estimates the mean luminance (cd/m^2) per pixel over the pixel
+//     and the lens; needs a solver that traces eye paths (not forward).
+//   luminance_meter: id (string); position (vec3, mm): centre of the aperture; direction
+//     (vec3): where it points; half_angle_deg (deg, required, (0, 90)): acceptance half-angle;
+//     aperture_radius_mm (mm, 0, >= 0): aperture disc normal to direction, 0 = a point. One
+//     reading: the luminance (cd/m^2) averaged over the aperture and the acceptance cone,
+//     weighted by the cosine to the axis (flux through the aperture within the cone over its
+//     etendue), as a spot luminance meter reads.
 #include <cmath>
 
 #include "lightguide/spec_build.h"
@@ -40,6 +48,26 @@ void read_camera(const spec_node& entry, build_state& st) {
   const auto px = entry.int_pair_in("pixels", 1, 4096);
   c.width = int(px[0]);
   c.height = int(px[1]);
+  c.aperture_radius_mm = entry.number_in("aperture_radius_mm", 0.0, 0.0, 1e6);
+  if (c.aperture_radius_mm > 0.0)
+    c.focus_distance_mm = entry.number_in("focus_distance_mm", std::nullopt, 0.0, 1e9, true);
+  else if (entry.has("focus_distance_mm"))
+    entry.fail_key("focus_distance_mm", "needs aperture_radius_mm > 0 (a pinhole is in focus everywhere)");
+  st.scn.add_camera(std::move(c));
+}
+
+void read_meter(const spec_node& entry, build_state& st) {
+  luminance_camera c;
+  c.kind = camera_kind::meter;
+  c.id = read_unique_id(entry, st);
+  c.position = entry.vector3("position");
+  const vec3 dir = entry.direction("direction");
+  c.look_at = c.position + dir;
+  c.up = std::abs(dir.y()) < 0.9 ? vec3::UnitY() : vec3::UnitX();
+  c.half_angle_deg = entry.number_in("half_angle_deg", std::nullopt, 0.0, 90.0, true, true);
+  c.aperture_radius_mm = entry.number_in("aperture_radius_mm", 0.0, 0.0, 1e6);
+  c.width = c.height = 1;
+  c.fov_deg = 2.0 * c.half_angle_deg;
   st.scn.add_camera(std::move(c));
 }
 
@@ -87,9 +115,11 @@ void read_detector_entry(const spec_node& entry, build_state& st) {
   entry.require_object();
   const std::string type = entry.string("type");
   if (type == "luminance_camera") return read_camera(entry, st);
+  if (type == "luminance_meter") return read_meter(entry, st);
   if (type != "irradiance_plane" && type != "cylinder_surface")
     entry.fail_key("type", "unknown detector type '" + type +
-                               "' (valid: irradiance_plane, cylinder_surface, luminance_camera)");
+                               "' (valid: irradiance_plane, cylinder_surface, luminance_camera, "
+                               "luminance_meter)");
   irradiance_detector d;
   d.id = read_unique_id(entry, st);
   if (type == "cylinder_surface") {

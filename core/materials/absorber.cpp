@@ -7,7 +7,7 @@ namespace {
 class absorber final : public material {
  public:
   scatter_result sample(const interaction&, pcg32&) const override { return {}; }
-  eye_scatter sample_eye(const interaction&, pcg32&) const override { return {}; }
+  eye_scatter sample_eye(const interaction&, sample_stream&) const override { return {}; }
   bool absorbs_everything() const override { return true; }
   std::string to_string() const override { return "absorber"; }
 };

@@ -27,13 +27,14 @@ class dielectric final : public material {
             true};
   }
 
-  eye_scatter sample_eye(const interaction& it, pcg32& rng) const override {
+  eye_scatter sample_eye(const interaction& it, sample_stream& u) const override {
     const double cos_i = std::min(1.0, -it.dir.dot(it.n));
     double cos_t = 0.0;
     const double r = fresnel_dielectric(cos_i, it.n1, it.n2, &cos_t);
     eye_scatter e;
     e.kind = eye_scatter::specular;
-    if (r >= 1.0 || rng.uniform() < r) {
+    e.chosen = r > 0.0 && r < 1.0;
+    if (r >= 1.0 || (r > 0.0 && u.get1d() < r)) {
       e.dir = reflect(it.dir, it.n).normalized();
       e.weight = 1.0;  // R, picked with probability R
     } else {

@@ -18,7 +18,7 @@ class lambertian final : public material {
     return {scatter_kind::reflected, sample_lambertian_direction(it.n, rng), false};
   }
 
-  eye_scatter sample_eye(const interaction&, pcg32&) const override {
+  eye_scatter sample_eye(const interaction&, sample_stream&) const override {
     eye_scatter e;
     if (reflectance_ > 0.0) {
       e.kind = eye_scatter::diffuse;

@@ -19,13 +19,15 @@ class mirror final : public material {
     if (rng.uniform() >= reflectance_) return {};
     if (diffuse_fraction_ > 0.0 && rng.uniform() < diffuse_fraction_)
       return {scatter_kind::reflected, sample_lambertian_direction(it.n, rng), false};
-    return {scatter_kind::reflected, reflect(it.dir, it.n).normalized(), true};
+    return {scatter_kind::reflected, reflect(it.dir, it.n).normalized(), true, reflectance_};
   }
 
-  eye_scatter sample_eye(const interaction& it, pcg32& rng) const override {
+  eye_scatter sample_eye(const interaction& it, sample_stream& u) const override {
     eye_scatter e;
     if (reflectance_ <= 0.0) return e;
-    if (diffuse_fraction_ > 0.0 && (diffuse_fraction_ >= 1.0 || rng.uniform() < diffuse_fraction_)) {
+    const bool split = diffuse_fraction_ > 0.0 && diffuse_fraction_ < 1.0;
+    e.chosen = split;
+    if (diffuse_fraction_ >= 1.0 || (split && u.get1d() < diffuse_fraction_)) {
       e.kind = eye_scatter::diffuse;
       e.weight = reflectance_ * inv_pi;  // R f_d / pi, picked with probability f_d
       return e;
@@ -33,6 +35,7 @@ class mirror final : public material {
     e.kind = eye_scatter::specular;
     e.dir = reflect(it.dir, it.n).normalized();
     e.weight = reflectance_;  // R (1 - f_d), picked with probability 1 - f_d
+    e.survival = reflectance_;
     return e;
   }
 

@@ -28,8 +28,7 @@ class lambertian_disc final : public source {
     return t > 0.0 && t < t_max && (o + t * d - c_).squaredNorm() <= r_ * r_;
   }
   double luminance_cd_m2() const override { return flux_lm() / (pi * pi * r_ * r_ * 1e-6); }
-  bool sample_emitter(pcg32& rng, emitter_sample& out) const override {
-    const double u1 = rng.uniform(), u2 = rng.uniform();
+  bool sample_emitter_at(double u1, double u2, emitter_sample& out) const override {
     const Eigen::Vector2d d = sample_uniform_disc(u1, u2) * r_;
     out.y = c_ + f_.s * d.x() + f_.t * d.y();
     out.n = f_.n;
@@ -68,8 +67,8 @@ class lambertian_rect final : public source {
     return std::abs(q.dot(f_.s)) <= 0.5 * w_ && std::abs(q.dot(f_.t)) <= 0.5 * h_;
   }
   double luminance_cd_m2() const override { return flux_lm() / (pi * w_ * h_ * 1e-6); }
-  bool sample_emitter(pcg32& rng, emitter_sample& out) const override {
-    const double x = (rng.uniform() - 0.5) * w_, y = (rng.uniform() - 0.5) * h_;
+  bool sample_emitter_at(double u1, double u2, emitter_sample& out) const override {
+    const double x = (u1 - 0.5) * w_, y = (u2 - 0.5) * h_;
     out.y = c_ + f_.s * x + f_.t * y;
     out.n = f_.n;
     out.pdf_area = 1.0 / (w_ * h_);

@@ -16,7 +16,7 @@ class point_source final : public source {
     return {p_, sample_uniform_sphere(u1, u2)};
   }
   vec3 reference_point() const override { return p_; }
-  bool sample_emitter(pcg32&, emitter_sample& out) const override {
+  bool sample_emitter_at(double, double, emitter_sample& out) const override {
     out.y = p_;
     out.n = vec3::Zero();
     out.intensity_cd = flux_lm() / (4.0 * pi);

@@ -28,26 +28,32 @@ class surface_emitter final : public source {
 
   emission sample(pcg32& rng) const override {
     size_t i;
-    const vec3 p = sample_point(rng, i);
+    const double u = rng.uniform(), b1 = rng.uniform(), b2 = rng.uniform();
+    const vec3 p = sample_point(u, b1, b2, i);
     const double u3 = rng.uniform(), u4 = rng.uniform();
     const vec3 d = frame(normals_[i]).to_world(sample_cosine_hemisphere(u3, u4)).normalized();
     return {scene::offset_origin(p, normals_[i], normals_[i]), d};
   }
 
-  bool sample_emitter(pcg32& rng, emitter_sample& out) const override {
-    size_t i;
-    out.y = sample_point(rng, i);
+  bool sample_emitter_at(double u1, double u2, emitter_sample& out) const override {
+    size_t i = pick(u1);
+    // The position of u1 inside triangle i's share is again uniform: reuse it.
+    const double lo = i ? cdf_[i - 1] : 0.0;
+    const double b1 = std::clamp((u1 * area_ - lo) / std::max(cdf_[i] - lo, 1e-300), 0.0, 1.0);
+    out.y = sample_point(u1, b1, u2, i);
     out.n = normals_[i];
     out.pdf_area = 1.0 / area_;
     return true;
   }
 
-  // A point uniformly on the triangles (by area); i receives the triangle.
-  vec3 sample_point(pcg32& rng, size_t& i) const {
-    const double u = rng.uniform() * area_;
-    i = std::min<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin(),
-                         tris_.size() - 1);
-    double b1 = rng.uniform(), b2 = rng.uniform();
+  size_t pick(double u) const {
+    return std::min<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u * area_) - cdf_.begin(),
+                            tris_.size() - 1);
+  }
+  // A point uniformly on the triangles (by area) from u (picks the triangle, returned in i)
+  // and (b1, b2) (the point in it).
+  vec3 sample_point(double u, double b1, double b2, size_t& i) const {
+    i = pick(u);
     if (b1 + b2 > 1.0) b1 = 1.0 - b1, b2 = 1.0 - b2;  // fold the square onto the triangle
     const auto& t = tris_[i];
     return t[0] + b1 * (t[1] - t[0]) + b2 * (t[2] - t[0]);

@@ -1,6 +1,7 @@
 add_executable(core_tests
   stats.cpp
   sampling_test.cpp
+  sampler_test.cpp
   path_tracer_test.cpp
   sppm_test.cpp
   source_test.cpp

@@ -1,0 +1,56 @@
+// Stratified sample streams for eye paths (pixel position, lens, and the first scattering
+// decisions of every path), so that the N samples of one pixel cover each dimension evenly
+// instead of i.i.d.: the variance of a Fresnel coin flip averaged over N samples falls like
+// 1/N^2 rather than 1/N (DESIGN.md, "Combining with path tracing").
+//
+// Construction (pbrt-v4's padded Sobol sampler, written here from the papers):
+//   * every dimension (1-D) or dimension pair (2-D) d uses the sample index permuted by a
+//     nested random permutation that keeps each dyadic block [2^(m-1), 2^m) in place, seeded
+//     by (seed, point, d); so each dimension is a stratified sequence by itself and different
+//     dimensions are paired at random ("padding");
+//   * 1-D: the van der Corput sequence; 2-D: the first two Sobol dimensions (a (0,2)-sequence);
+//     each coordinate Owen-scrambled with the hash-based Laine-Karras permutation (Burley 2020,
+//     "Practical hash-based Owen scrambling").
+// Every prefix of 2^k samples of a dimension is then a (0, k, 1)- or (0, k, 2)-net, whatever k,
+// so progressive runs stay stratified. Dimensions past `stratified_dims` come from a PCG32
+// stream of (seed, point, index). Everything is a pure function of (seed, point, index): no
+// state is shared between threads.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <climits>
+
+#include "core/rng.h"
+
+namespace lg {
+
+class sample_stream {
+ public:
+  static constexpr int stratified_dims = 24;
+
+  sample_stream(uint64_t seed, uint64_t point, uint64_t index);
+
+  double get1d();
+  std::array<double, 2> get2d();
+  int dimension() const { return dim_; }
+
+ private:
+  uint64_t seed_, point_;
+  uint64_t index_;
+  int dim_ = 0;
+  pcg32 rng_;
+};
+
+// Building blocks, exposed for tests.
+uint32_t reverse_bits32(uint32_t v);
+// Nested (Owen) scrambling of the bits of v, most significant first: bit b flips according to a
+// hash of the bits above it and the seed.
+uint32_t owen_scramble32(uint32_t v, uint32_t seed);
+// A permutation of the naturals that maps each block [2^(m-1), 2^m) onto itself (and 0 to 0).
+uint32_t block_permute32(uint32_t i, uint32_t seed);
+// Second Sobol dimension (the generator matrix of the Pascal triangle mod 2), as a 32-bit
+// fraction.
+uint32_t sobol_dim1(uint32_t i);
+
+}  // namespace lg
