@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/replicate_stats.h"
+
 namespace lg {
 
 estimate batch_estimate(const std::vector<uint64_t>& counts, const std::vector<uint64_t>& photons,
-                        double total_flux, double scale) {
+                        double total_flux, double scale, double confidence) {
   uint64_t n_total = 0, c_total = 0;
   std::vector<double> x;
   for (size_t b = 0; b < counts.size(); ++b) {
@@ -24,20 +26,22 @@ estimate batch_estimate(const std::vector<uint64_t>& counts, const std::vector<u
     double ss = 0.0;
     for (double v : x) ss += (v - mean) * (v - mean);
     e.stderr_ = std::sqrt(ss / (double(x.size()) * double(x.size() - 1)));
+    e.error = student_t_quantile(0.5 + 0.5 * confidence, int(x.size()) - 1) * e.stderr_;
   }
   return e;
 }
 
 detector_stats reduce_detector(const irradiance_detector& d, const detector_counts& c,
-                               const trace_result& r, double total_flux_lm) {
+                               const trace_result& r, double total_flux_lm, double confidence) {
   detector_stats s;
   s.id = d.id;
   const int B = c.batches;
   std::vector<uint64_t> per_batch(B, 0);
   for (int b = 0; b < B; ++b)
     for (int k = 0; k < c.cells; ++k) per_batch[b] += c.counts[size_t(b) * c.cells + k];
-  s.flux_lm = batch_estimate(per_batch, r.batch_photons, total_flux_lm, 1.0);
-  s.efficiency = {s.flux_lm.value / total_flux_lm, s.flux_lm.stderr_ / total_flux_lm};
+  s.flux_lm = batch_estimate(per_batch, r.batch_photons, total_flux_lm, 1.0, confidence);
+  s.efficiency = {s.flux_lm.value / total_flux_lm, s.flux_lm.stderr_ / total_flux_lm, 0.0,
+                  s.flux_lm.error / total_flux_lm};
 
   const double lux_per_lm = 1e6 / d.cell_area_mm2();  // lm per mm^2 -> lm per m^2
   s.cell_lux.resize(c.cells);
@@ -47,7 +51,7 @@ detector_stats reduce_detector(const irradiance_detector& d, const detector_coun
   s.max_lux = -HUGE_VAL;
   for (int k = 0; k < c.cells; ++k) {
     for (int b = 0; b < B; ++b) cell_batches[b] = c.counts[size_t(b) * c.cells + k];
-    s.cell_lux[k] = batch_estimate(cell_batches, r.batch_photons, total_flux_lm, lux_per_lm);
+    s.cell_lux[k] = batch_estimate(cell_batches, r.batch_photons, total_flux_lm, lux_per_lm, confidence);
     sum += s.cell_lux[k].value;
     s.min_lux = std::min(s.min_lux, s.cell_lux[k].value);
     s.max_lux = std::max(s.max_lux, s.cell_lux[k].value);
@@ -62,7 +66,8 @@ detector_stats detector_from_cells(const std::string& id, std::vector<estimate> 
   detector_stats s;
   s.id = id;
   s.flux_lm = flux;
-  s.efficiency = {flux.value / total_flux_lm, flux.stderr_ / total_flux_lm};
+  s.efficiency = {flux.value / total_flux_lm, flux.stderr_ / total_flux_lm, flux.bias / total_flux_lm,
+                  flux.error / total_flux_lm};
   s.cell_lux = std::move(cells);
   if (s.cell_lux.empty()) return s;
   s.min_lux = HUGE_VAL;

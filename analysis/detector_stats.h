@@ -6,21 +6,17 @@
 #include <vector>
 
 #include "core/detector.h"
+#include "core/estimate.h"
 #include "core/photon_tracer.h"
 
 namespace lg {
 
-// A value with its Monte Carlo standard error.
-struct estimate {
-  double value = 0.0;
-  double stderr_ = 0.0;
-};
-
 // Mean and standard error of a quantity from per-batch counts, where batch b traced n_b
-// photons of flux w_b = total_flux / n_b each: x_b = count_b * w_b * scale.
+// photons of flux w_b = total_flux / n_b each: x_b = count_b * w_b * scale. Unbiased; the
+// error bound is the Student-t interval of the batch means at `confidence`.
 estimate batch_estimate(const std::vector<uint64_t>& batch_counts,
                         const std::vector<uint64_t>& batch_photons, double total_flux,
-                        double scale);
+                        double scale, double confidence = 0.95);
 
 struct detector_stats {
   std::string id;
@@ -32,8 +28,8 @@ struct detector_stats {
 
 // From histogram counts (forward tracer, or the SPPM photons as a cross-check).
 detector_stats reduce_detector(const irradiance_detector& d, const detector_counts& c,
-                               const trace_result& r, double total_flux_lm);
-// From per-cell estimates (SPPM) and a flux estimate.
+                               const trace_result& r, double total_flux_lm, double confidence = 0.95);
+// From per-cell estimates (sppm, auto, path) and a flux estimate.
 detector_stats detector_from_cells(const std::string& id, std::vector<estimate> cells,
                                    estimate flux_lm, double total_flux_lm);
 

@@ -16,8 +16,10 @@ std::string report_html(const run_record& r, const run_report& rep) {
   const auto& S = rep.summary;
   h << html_page_head(r.spec_name + " \u2013 lightguide");
   h << "<h1>" << html_escape(r.spec_name) << "</h1>\n<p>" << html_escape(r.spec_file) << " &middot; method "
-    << html_escape(r.method) << " &middot; " << r.result.ledger.emitted << " photons &middot; seed " << r.seed
-    << (r.result.complete ? "" : " &middot; <b class=\"fail\">INCOMPLETE</b>") << "</p>\n";
+    << html_escape(r.method) << " &middot; " << r.out.photons.ledger.emitted << " photons &middot; "
+    << r.out.passes_done << " passes &middot; seed " << r.seed
+    << (r.out.complete ? "" : " &middot; <b class=\"fail\">INCOMPLETE</b>") << "</p>\n";
+  const std::string conf = html_number(100.0 * r.confidence) + " %";
 
   // Ledger: table and bar chart of each channel's share.
   const auto& L = S["ledger"];
@@ -36,18 +38,23 @@ std::string report_html(const run_record& r, const run_report& rep) {
 
   // Detectors: metrics and heatmaps.
   if (!rep.detectors.empty()) {
-    h << "<h2>Detectors</h2>\n<table><tr><th>detector</th><th>flux lm</th><th>efficiency</th>";
+    h << "<h2>Detectors</h2>\n<table><tr><th>detector</th><th>flux lm</th><th>efficiency</th>"
+      << "<th>efficiency error bound (" << conf << ")</th>";
     for (const char* m : uniformity_metric_names) h << "<th>" << m << "</th>";
     h << "<th>pass</th></tr>\n";
     for (const auto& d : rep.detectors) {
       const auto& u = S["detectors"][d.id]["uniformity"];
       h << "<tr><td>" << html_escape(d.id) << "</td><td>" << html_number(d.flux_lm.value) << " &plusmn; " << html_number(d.flux_lm.stderr_)
-        << "</td><td>" << html_number(d.efficiency.value) << " &plusmn; " << html_number(d.efficiency.stderr_) << "</td>";
+        << "</td><td>" << html_number(d.efficiency.value) << " &plusmn; " << html_number(d.efficiency.stderr_) << "</td><td>"
+        << (std::isfinite(d.efficiency.error) ? html_number(d.efficiency.error) : "&ndash;")
+        << (d.efficiency.bias != 0.0 ? " (bias " + html_number(d.efficiency.bias) + ")" : "") << "</td>";
       for (const char* m : uniformity_metric_names) {
         const auto& e = u[m];
         const bool fail = e.contains("pass") && !e["pass"].get<bool>();
         h << "<td" << (fail ? " class=\"fail\"" : "") << ">"
-          << (e["value"].is_null() ? "&ndash;" : html_number(e["value"].get<double>()) + " &plusmn; " + html_number(e["stderr"].get<double>()))
+          << (!e["value"].is_number() ? "&ndash;"
+                                      : html_number(e["value"].get<double>()) + " &plusmn; " +
+                                            (e["stderr"].is_number() ? html_number(e["stderr"].get<double>()) : "&ndash;"))
           << (e.contains("target") ? " (target " + html_number(e["target"].get<double>()) + ")" : "") << "</td>";
       }
       h << "<td>" << (u.contains("pass") ? (u["pass"].get<bool>() ? "yes" : "<b class=\"fail\">no</b>") : "")
@@ -76,7 +83,17 @@ std::string report_html(const run_record& r, const run_report& rep) {
                         profile_series("centre line", a.position, a.centre)});
     }
   }
+  if (!rep.cameras.empty()) {
+    h << "<h2>Cameras and meters</h2>\n<table><tr><th>id</th><th>mean cd/m&sup2;</th><th>stderr</th>"
+         "<th>estimated bias</th><th>error bound (" << conf << ")</th></tr>\n";
+    for (const camera_stats& c : rep.cameras)
+      h << "<tr><td>" << html_escape(c.id) << (c.meter ? " (meter)" : "") << "</td><td>" << html_number(c.mean.value)
+        << "</td><td>" << html_number(c.mean.stderr_) << "</td><td>" << html_number(c.mean.bias) << "</td><td>"
+        << (std::isfinite(c.mean.error) ? html_number(c.mean.error) : "&ndash;") << "</td></tr>\n";
+    h << "</table>\n";
+  }
   for (const camera_stats& c : rep.cameras) {
+    if (c.meter) continue;
     std::vector<double> v;
     for (const auto& p : c.pixels) v.push_back(p.value);
     svg_heatmap(h, c.id + " (luminance, cd/m\u00b2)", "cd/m\u00b2", v, c.width, c.height);

@@ -14,11 +14,10 @@
 #include "analysis/report_html.h"
 #include "core/exr_image.h"
 #include "core/png_image.h"
+#include "core/replicate_stats.h"
 
 namespace lg {
 namespace {
-
-nlohmann::json estimate_json(const estimate& e) { return {{"value", e.value}, {"stderr", e.stderr_}}; }
 
 std::string temp_name(const std::string& path) {
   const auto p = std::filesystem::path(path);
@@ -33,6 +32,22 @@ void commit_temp(const std::string& tmp, const std::string& path) {
     std::filesystem::remove(tmp, ec);
     throw std::runtime_error(path + ": cannot write: " + ec.message());
   }
+}
+
+// What produced a detector's cells, in words for the CSV header.
+std::string estimator_text(const run_record& r, size_t detector) {
+  if (r.out.method == solver_method::forward) return "photon histogram";
+  const std::string& e = r.out.detectors[detector].estimator;
+  if (e == "histogram+path") return "photon histogram and path-traced samples, weighted by their variances";
+  if (e == "histogram") return "photon histogram";
+  if (e == "sppm") return "SPPM kernel estimate";
+  return e;
+}
+
+std::string error_source(const run_record& r) {
+  if (r.out.method == solver_method::forward)
+    return std::to_string(r.out.photons.batches) + " independent photon batches";
+  return std::to_string(r.out.passes_done) + " passes in independent replicates";
 }
 
 }  // namespace
@@ -60,12 +75,23 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   commit_temp(tmp, path);
 }
 
+// An estimate as summary.json writes it: value, standard error (noise), estimated bias and
+// the error bound, under the given names.
+static void put_estimate(nlohmann::json& j, const std::string& value_key, const std::string& stem,
+                  const std::string& unit, const estimate& e) {
+  j[value_key] = e.value;
+  j[stem + "stderr" + unit] = e.stderr_;
+  j[stem + "bias" + unit] = e.bias;
+  j[stem + "error" + unit] = std::isfinite(e.error) ? nlohmann::json(e.error) : nlohmann::json();
+}
+
 // The scene's warnings plus what the results show: detectors left dark, photons stopped by
-// the bounce cap (their light is neither delivered nor lost anywhere the designer can see).
+// the bounce cap (their light is neither delivered nor lost anywhere the designer can see),
+// estimates whose error bound is mostly the estimated bias of density estimation.
 static nlohmann::json run_warnings(const run_record& r, const run_report& rep) {
   nlohmann::json w = nlohmann::json::array();
   for (const std::string& s : r.warnings) w.push_back(s);
-  const photon_ledger& L = r.result.ledger;
+  const photon_ledger& L = r.out.photons.ledger;
   for (const detector_stats& d : rep.detectors)
     if (d.flux_lm.value == 0.0 && (L.emitted > 0 || r.method == "path"))
       w.push_back("detector '" + d.id + "' received no light" +
@@ -80,15 +106,30 @@ static nlohmann::json run_warnings(const run_record& r, const run_report& rep) {
                   100.0 * double(L.terminated) / double(L.emitted));
     w.push_back(b);
   }
+  const auto bias_warning = [&](const std::string& what, const estimate& e, const char* unit) {
+    if (!(std::abs(e.bias) > 0.5 * e.error) || !std::isfinite(e.error)) return;
+    char b[400];
+    std::snprintf(b, sizeof b,
+                  "%s: the error bound (%.4g %s at %.0f%% confidence) is mostly the estimated bias "
+                  "of density estimation (%+.4g %s): more passes shrink the kernels; method "
+                  "'auto' or 'path' avoid it where eye paths find the light",
+                  what.c_str(), e.error, unit, 100.0 * r.confidence, e.bias, unit);
+    w.push_back(b);
+  };
+  for (const detector_stats& d : rep.detectors) bias_warning("detector '" + d.id + "' flux", d.flux_lm, "lm");
+  for (const camera_stats& c : rep.cameras)
+    bias_warning((c.meter ? "meter '" : "camera '") + c.id + "'" + (c.meter ? "" : " mean"), c.mean, "cd/m^2");
   return w;
 }
 
 run_report reduce_run(const run_record& r) {
   run_report rep;
-  const trace_result& t = r.result;
+  const trace_result& t = r.out.photons;
   const photon_ledger& L = t.ledger;
   const double w = t.photon_flux_lm;
   using nlohmann::json;
+  const bool forward = r.out.method == solver_method::forward;
+  const double z = normal_quantile(0.5 + 0.5 * r.confidence);
 
   json absorbed_by = json::object();
   for (size_t m = 0; m < L.absorbed_surface.size(); ++m)
@@ -117,21 +158,34 @@ run_report reduce_run(const run_record& r) {
   };
 
   const auto detector_json = [&](const detector_stats& s, const irradiance_detector& d) {
-    json j{{"flux_lm", s.flux_lm.value},
-                {"flux_stderr_lm", s.flux_lm.stderr_},
-                {"efficiency", s.efficiency.value},
-                {"efficiency_stderr", s.efficiency.stderr_},
-                {"mean_lux", s.mean_lux},
-                {"min_lux", s.min_lux},
-                {"max_lux", s.max_lux},
-                {"cells", {d.nx, d.ny}},
-                {"size_mm", {d.width, d.height}},
-                {"absorbing", d.absorbing}};
+    json j;
+    put_estimate(j, "flux_lm", "flux_", "_lm", s.flux_lm);
+    put_estimate(j, "efficiency", "efficiency_", "", s.efficiency);
+    j["mean_lux"] = s.mean_lux;
+    j["min_lux"] = s.min_lux;
+    j["max_lux"] = s.max_lux;
+    j["cells"] = {d.nx, d.ny};
+    j["size_mm"] = {d.width, d.height};
+    j["absorbing"] = d.absorbing;
     if (d.shape == detector_shape::cylinder) {
       j["shape"] = "cylinder";
       j["radius_mm"] = d.radius;
     }
     return j;
+  };
+  // A uniformity metric's bias: the metric of the cells minus that of the bias-corrected
+  // cells; its bound adds the noise at the run's confidence.
+  const auto add_metric_errors = [&](uniformity_result& u, const std::vector<estimate>& cells,
+                                     int nx) {
+    std::vector<double> v, corrected;
+    for (const estimate& e : cells) v.push_back(e.value), corrected.push_back(e.value - e.bias);
+    const uniformity_values a = uniformity_metrics(v, nx, u.roi);
+    const uniformity_values b = uniformity_metrics(corrected, nx, u.roi);
+    for (int i = 0; i < uniformity_metric_count; ++i) {
+      estimate& m = u.metrics[size_t(i)];
+      m.bias = std::isfinite(a[size_t(i)]) && std::isfinite(b[size_t(i)]) ? a[size_t(i)] - b[size_t(i)] : 0.0;
+      m.error = std::abs(m.bias) + z * m.stderr_;
+    }
   };
   json detectors = json::object();
   for (size_t i = 0; i < r.detectors.size(); ++i) {
@@ -144,22 +198,20 @@ run_report reduce_run(const run_record& r) {
     }
     const json targets = entry.contains("uniformity_targets") ? entry["uniformity_targets"] : json();
     const bool has_photons = t.ledger.emitted > 0;  // not for the path tracer
-    detector_stats hist =
-        has_photons ? reduce_detector(d, t.detectors[i], t, r.emitted_lm) : detector_stats{};
+    detector_stats hist = has_photons ? reduce_detector(d, t.detectors[i], t, r.emitted_lm, r.confidence)
+                                      : detector_stats{};
     json hist_json = detector_json(hist, d);
     if (has_photons) hist_json["photons"] = t.detectors[i].total();
-    if (r.sppm) {
-      const sppm_image& img = r.sppm->detectors[i];
-      std::vector<estimate> cells(img.value.size());
-      for (size_t k = 0; k < cells.size(); ++k) cells[k] = {img.value[k], img.stderr_[k]};
-      detector_stats s = detector_from_cells(
-          d.id, std::move(cells),
-          {r.sppm->detector_flux_lm[i], r.sppm->detector_flux_stderr_lm[i]}, r.emitted_lm);
+    if (!forward) {
+      const detector_estimate& de = r.out.detectors[i];
+      detector_stats s = detector_from_cells(d.id, de.cells.pixels, de.flux_lm, r.emitted_lm);
       json j = detector_json(s, d);
-      j["estimator"] = r.method;
-      // The same photons binned by cell: an independent check of the SPPM estimate.
-      if (has_photons) j["histogram"] = hist_json;
+      j["estimator"] = de.estimator;
+      if (r.out.method == solver_method::automatic) j["path_share"] = de.path_share;
+      // sppm: the same photons binned by cell, an independent check of the kernel estimate.
+      if (has_photons && r.out.method == solver_method::sppm) j["histogram"] = hist_json;
       uniformity_result u = uniformity_from_cells(s.cell_lux, d.nx, roi, r.seed);
+      add_metric_errors(u, s.cell_lux, d.nx);
       j["uniformity"] = uniformity_json(u, targets);
       if (d.shape == detector_shape::cylinder)
         j["axial_emission"] = to_json(axial_emission_from_cells(d, s.cell_lux));
@@ -169,6 +221,7 @@ run_report reduce_run(const run_record& r) {
     } else {
       hist_json["estimator"] = "histogram";
       uniformity_result u = uniformity_from_batches(t.detectors[i], d.nx, t.batch_photons, roi);
+      for (estimate& m : u.metrics) m.error = z * m.stderr_;
       hist_json["uniformity"] = uniformity_json(u, targets);
       if (d.shape == detector_shape::cylinder)
         hist_json["axial_emission"] =
@@ -179,30 +232,37 @@ run_report reduce_run(const run_record& r) {
     }
   }
 
-  json cameras = json::object();
-  for (size_t i = 0; r.sppm && i < r.cameras.size(); ++i) {
-    const sppm_image& img = r.sppm->cameras[i];
+  json cameras = json::object(), meters = json::object();
+  for (size_t i = 0; !forward && i < r.cameras.size(); ++i) {
+    const image_estimate& img = r.out.cameras[i];
     camera_stats c;
     c.id = r.cameras[i].id;
+    c.meter = r.cameras[i].kind == camera_kind::meter;
     c.width = img.width;
     c.height = img.height;
+    c.pixels = img.pixels;
+    c.mean = img.mean;
+    c.mean_cd_m2 = img.mean.value;
     c.min_cd_m2 = HUGE_VAL;
     c.max_cd_m2 = -HUGE_VAL;
-    double sum = 0.0, var = 0.0;
-    for (size_t k = 0; k < img.value.size(); ++k) {
-      c.pixels.push_back({img.value[k], img.stderr_[k]});
-      sum += img.value[k];
-      var += img.stderr_[k] * img.stderr_[k];
-      c.min_cd_m2 = std::min(c.min_cd_m2, img.value[k]);
-      c.max_cd_m2 = std::max(c.max_cd_m2, img.value[k]);
+    for (const estimate& e : img.pixels) {
+      c.min_cd_m2 = std::min(c.min_cd_m2, e.value);
+      c.max_cd_m2 = std::max(c.max_cd_m2, e.value);
     }
-    const double n = double(img.value.size());
-    c.mean_cd_m2 = sum / n;
-    cameras[c.id] = {{"mean_cd_m2", c.mean_cd_m2},
-                     {"mean_stderr_cd_m2", std::sqrt(var) / n},
-                     {"min_cd_m2", c.min_cd_m2},
-                     {"max_cd_m2", c.max_cd_m2},
-                     {"pixels", {c.width, c.height}}};
+    if (c.meter) {
+      json m;
+      put_estimate(m, "luminance_cd_m2", "", "_cd_m2", c.mean);
+      m["half_angle_deg"] = r.cameras[i].half_angle_deg;
+      m["aperture_radius_mm"] = r.cameras[i].aperture_radius_mm;
+      meters[c.id] = m;
+    } else {
+      json j;
+      put_estimate(j, "mean_cd_m2", "mean_", "_cd_m2", c.mean);
+      j["min_cd_m2"] = c.min_cd_m2;
+      j["max_cd_m2"] = c.max_cd_m2;
+      j["pixels"] = {c.width, c.height};
+      cameras[c.id] = j;
+    }
     rep.cameras.push_back(std::move(c));
   }
 
@@ -215,19 +275,23 @@ run_report reduce_run(const run_record& r) {
       {"photons_requested", t.photons_requested},
       {"seed", r.seed},
       {"batches", t.batches},
+      {"confidence", r.confidence},
       {"ledger", L.emitted > 0 ? ledger : json(nullptr)},
       {"detectors", detectors},
       {"cameras", cameras},
       {"resolved_spec", r.resolved_spec},
   };
+  if (!meters.empty()) rep.summary["meters"] = meters;
   rep.summary["warnings"] = run_warnings(r, rep);
-  if (r.sppm && r.method == "path") {
-    rep.summary["path"] = {{"passes_done", r.sppm->passes_done}};
-  } else if (r.sppm) {
-    rep.summary["sppm"] = {{"passes_done", r.sppm->passes_done},
-                           {"initial_radius_mm", r.sppm->initial_radius_mm},
-                           {"initial_cone_deg", r.sppm->initial_cone_deg}};
+  json solver = {{"passes_done", r.out.passes_done}, {"stopped_by", r.out.stopped_by}};
+  if (r.out.method == solver_method::sppm || r.out.method == solver_method::automatic) {
+    solver["kernels"] = {{"initial_radius_mm", r.out.initial_radius_mm},
+                         {"initial_cone_deg", r.out.initial_cone_deg},
+                         {"final_radius_mm", r.out.final_radius_mm},
+                         {"final_cone_deg", r.out.final_cone_deg}};
+    if (r.out.method == solver_method::automatic) solver["camera_path_share"] = r.out.path_share;
   }
+  rep.summary["solver"] = solver;
   return rep;
 }
 
@@ -245,18 +309,18 @@ void write_results(const std::string& dir, const run_record& r, const run_report
                 ? "# x_mm, y_mm: cell centre on the unrolled cylinder: x along the axis from its "
                   "middle, y = arc length from azimuth 0 (up) towards axis x up, mm\n"
                 : "# x_mm, y_mm: cell centre in the detector frame (x = up x normal, y = up), mm\n")
-        << "# illuminance_lux: lm/m^2 on the front side ("
-        << (r.sppm ? "SPPM estimate" : "photon histogram") << "); stderr_lux: standard error from "
-        << (r.sppm ? std::to_string(r.sppm->passes_done) + " independent passes"
-                   : std::to_string(r.result.batches) + " independent batches")
-        << "\n"
-        << "# photons " << r.result.ledger.emitted << ", seed " << r.seed
-        << (r.result.complete ? "" : ", INCOMPLETE run") << "\n"
-        << "x_mm,y_mm,illuminance_lux,stderr_lux\n";
+        << "# illuminance_lux: lm/m^2 on the front side (" << estimator_text(r, i)
+        << "); stderr_lux: standard error of its noise, from " << error_source(r)
+        << "; bias_lux: estimated bias (density estimation only); error_lux: bound on the "
+           "absolute error at " << int(std::lround(100.0 * r.confidence)) << "% confidence\n"
+        << "# photons " << r.out.photons.ledger.emitted << ", seed " << r.seed
+        << (r.out.complete ? "" : ", INCOMPLETE run") << "\n"
+        << "x_mm,y_mm,illuminance_lux,stderr_lux,bias_lux,error_lux\n";
     for (int iy = 0; iy < d.ny; ++iy)
       for (int ix = 0; ix < d.nx; ++ix) {
         const estimate& e = s.cell_lux[size_t(iy) * d.nx + ix];
-        csv << d.cell_x(ix) << ',' << d.cell_y(iy) << ',' << e.value << ',' << e.stderr_ << '\n';
+        csv << d.cell_x(ix) << ',' << d.cell_y(iy) << ',' << e.value << ',' << e.stderr_ << ','
+            << e.bias << ',' << e.error << '\n';
       }
     write_file_atomic((std::filesystem::path(dir) / (d.id + ".csv")).string(), csv.str());
     const auto profiles = grid_profiles(detector_map(d, s.cell_lux));
@@ -264,8 +328,8 @@ void write_results(const std::string& dir, const run_record& r, const run_report
         (std::filesystem::path(dir) / (d.id + "_profile.csv")).string(),
         profile_csv(profiles, {"lightguide illuminance profiles of detector '" + d.id + "' of spec '" +
                                    r.spec_name + "' (" + r.spec_file + ")",
-                               "photons " + std::to_string(r.result.ledger.emitted) + ", seed " +
-                                   std::to_string(r.seed) + (r.result.complete ? "" : ", INCOMPLETE run")}));
+                               "photons " + std::to_string(r.out.photons.ledger.emitted) + ", seed " +
+                                   std::to_string(r.seed) + (r.out.complete ? "" : ", INCOMPLETE run")}));
     if (opt.csv_grid) {
       // Matrix form for spreadsheets: rows from the +y edge down, as the map is viewed.
       std::ostringstream g;
@@ -297,18 +361,22 @@ void write_results(const std::string& dir, const run_record& r, const run_report
     std::filesystem::rename(tmp, exr);
   }
   for (const camera_stats& c : rep.cameras) {
+    if (c.meter) continue;  // one reading, in summary.json
     std::ostringstream csv;
     csv.precision(8);
     csv << "# lightguide luminance camera '" << c.id << "' of spec '" << r.spec_name << "' ("
         << r.spec_file << ")\n"
-        << "# px, py: pixel column and row (row 0 at the top); luminance_cd_m2: cd/m^2;\n"
-        << "# stderr_cd_m2: standard error from the spread of the per-pass estimates\n"
-        << "px,py,luminance_cd_m2,stderr_cd_m2\n";
+        << "# px, py: pixel column and row (row 0 at the top); luminance_cd_m2: cd/m^2 (" << r.method
+        << ");\n"
+        << "# stderr_cd_m2: standard error of its noise, from " << error_source(r)
+        << "; bias_cd_m2: estimated bias (density estimation); error_cd_m2: bound on the absolute "
+           "error at " << int(std::lround(100.0 * r.confidence)) << "% confidence\n"
+        << "px,py,luminance_cd_m2,stderr_cd_m2,bias_cd_m2,error_cd_m2\n";
     std::vector<float> img(c.pixels.size());
     for (int y = 0; y < c.height; ++y)
       for (int x = 0; x < c.width; ++x) {
         const estimate& e = c.pixels[size_t(y) * c.width + x];
-        csv << x << ',' << y << ',' << e.value << ',' << e.stderr_ << '\n';
+        csv << x << ',' << y << ',' << e.value << ',' << e.stderr_ << ',' << e.bias << ',' << e.error << '\n';
         img[size_t(y) * c.width + x] = float(e.value);
       }
     const auto base = std::filesystem::path(dir) / c.id;
@@ -322,11 +390,14 @@ void write_results(const std::string& dir, const run_record& r, const run_report
                     rep.summary.dump(2) + "\n");
   write_file_atomic((std::filesystem::path(dir) / "report.html").string(), report_html(r, rep));
   // Timings vary run to run: kept apart so summary.json is byte-identical for a spec and seed.
+  const uint64_t segments = r.out.photons.segments + r.out.eye_segments;
   const nlohmann::json timing = {
-      {"seconds", r.result.seconds},
+      {"seconds", r.out.seconds},
       {"threads", r.threads},
-      {"ray_segments", r.result.segments},
-      {"segments_per_second", r.result.seconds > 0 ? double(r.result.segments) / r.result.seconds : 0.0}};
+      {"ray_segments", segments},
+      {"photon_segments", r.out.photons.segments},
+      {"eye_segments", r.out.eye_segments},
+      {"segments_per_second", r.out.seconds > 0 ? double(segments) / r.out.seconds : 0.0}};
   write_file_atomic((std::filesystem::path(dir) / "timing.json").string(), timing.dump(2) + "\n");
 }
 

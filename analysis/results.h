@@ -1,7 +1,7 @@
 // A finished run, reduced and written to a results directory: summary.json, a CSV and an EXR
-// per irradiance detector, and an EXR, a PNG preview and a CSV per luminance camera. Every
-// file is written under a temporary name and renamed, so a killed run never leaves a
-// half-written file.
+// per irradiance detector, and an EXR, a PNG preview and a CSV per luminance camera (meters
+// are read in summary.json). Every file is written under a temporary name and renamed, so a
+// killed run never leaves a half-written file.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -12,8 +12,7 @@
 #include "analysis/detector_stats.h"
 #include "analysis/uniformity.h"
 #include "core/camera.h"
-#include "core/photon_tracer.h"
-#include "core/sppm.h"
+#include "core/integrator.h"
 
 namespace lg {
 
@@ -28,16 +27,18 @@ struct run_record {
   double emitted_lm = 0.0;  // total source flux
   uint64_t seed = 0;
   int threads = 0;
-  std::string method;             // "forward" or "sppm"
-  trace_result result;            // photon tallies and ledger (for sppm: all its photons)
-  std::optional<sppm_result> sppm;
+  double confidence = 0.95;  // of every error bound
+  std::string method;        // "auto", "sppm", "forward" or "path"
+  solver_output out;         // estimates and the photon tallies (ledger) of the run
   std::vector<std::string> warnings;  // about the scene, found before the run
 };
 
 struct camera_stats {
   std::string id;
+  bool meter = false;  // a luminance meter: one pixel
   int width = 0, height = 0;
   std::vector<estimate> pixels;  // cd/m^2, row 0 at the top
+  estimate mean;                 // of the pixels, with its error (correlations kept)
   double mean_cd_m2 = 0.0, min_cd_m2 = 0.0, max_cd_m2 = 0.0;
 };
 

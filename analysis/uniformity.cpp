@@ -227,7 +227,10 @@ nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json&
   for (int i = 0; i < uniformity_metric_count; ++i) {
     const char* name = uniformity_metric_names[i];
     const estimate& e = u.metrics[i];
-    nlohmann::json m = {{"value", number_or_null(e.value)}, {"stderr", number_or_null(e.stderr_)}};
+    nlohmann::json m = {{"value", number_or_null(e.value)},
+                        {"stderr", number_or_null(e.stderr_)},
+                        {"bias", number_or_null(e.bias)},
+                        {"error", number_or_null(e.error)}};
     if (targets.is_object() && targets.contains(name)) {
       const double t = targets[name].get<double>();
       const bool pass =

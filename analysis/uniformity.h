@@ -92,7 +92,8 @@ uniformity_result uniformity_from_batches(const detector_counts& c, int nx,
 uniformity_result uniformity_from_cells(const std::vector<estimate>& cells, int nx,
                                         const cell_range& roi, uint64_t seed = 1);
 
-// summary.json object: {metric: {value, stderr[, target, pass]}, roi_cells, uncertainty[, pass]
+// summary.json object: {metric: {value, stderr, bias, error[, target, pass]}, roi_cells,
+// uncertainty[, pass]
 // [, warning]}.
 // targets is the detector's "uniformity_targets" object (or null).
 nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json& targets);

@@ -9,15 +9,22 @@ add_library(lightguide_core
   materials/lambertian.cpp
   materials/mirror.cpp
   mesh.cpp
+  integrator.cpp
+  integrators/forward.cpp
+  integrators/merging.cpp
+  integrators/merging_eye.cpp
+  integrators/path.cpp
+  kernel_estimate.cpp
   path_sampler.cpp
-  path_tracer.cpp
+  replicate_stats.cpp
+  solver_settings.cpp
+  surface_regions.cpp
   photon_tracer.cpp
   png_image.cpp
   sampler.cpp
   sampling.cpp
   scene.cpp
   shapes.cpp
-  sppm.cpp
   visible_point_grid.cpp
   checkpoint.cpp
   entrance_port.cpp

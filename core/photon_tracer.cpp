@@ -78,7 +78,7 @@ trace_result trace_photons(const scene& s, const trace_settings& st) {
           }
           const uint64_t end = std::min(st.photons, (c + 1) * chunk);
           for (uint64_t i = st.first_photon + c * chunk; i < st.first_photon + end; ++i)
-            tr.trace(i, int(i % uint64_t(st.batches)), t, [](const ray_hit&, const vec3&) {});
+            tr.trace(i, int(i % uint64_t(st.batches)), t, [](const ray_hit&, const vec3&, double) {});
           done += end - c * chunk;
         }
       });

@@ -29,10 +29,18 @@ struct tallies {
 
 class tracer {
  public:
+  // Keeps references to s and st: both must outlive the tracer.
   tracer(const scene& s, const trace_settings& st) : s_(s), st_(st) {
     for (const auto& d : s.detectors()) frames_.emplace_back(d);
     double acc = 0.0;
-    for (const auto& src : s.sources()) cumulative_.push_back(acc += src->flux_lm());
+    for (size_t i = 0; i < s.sources().size(); ++i) {
+      cumulative_.push_back(acc += s.sources()[i]->flux_lm());
+      // Le / n^2 of the source's medium: with the survival so far it gives the photon's
+      // density in ray space (basic etendue), which MIS weights of merges need.
+      const int m = s.source_media(i).top();
+      const double n = m >= 0 ? s.media()[size_t(m)].ior : 1.0;
+      source_q_.push_back(s.sources()[i]->luminance_cd_m2() / (n * n));
+    }
   }
 
   tallies make_tallies() const {
@@ -46,9 +54,13 @@ class tracer {
     return t;
   }
 
-  // Traces one photon on random stream `stream`, counting it into `batch`. on_hit(h, d) sees
-  // every surface and detector hit (before the interaction) with the arriving direction d.
-  template <class hook>
+  // Traces one photon on random stream `stream`, counting it into `batch`. on_hit(h, d, q) sees
+  // every surface and detector hit (before the interaction) with the arriving direction d and,
+  // when `mis`, q = S Le / n_src^2 of a photon whose path so far is purely specular from an
+  // area emitter (S: the survival probabilities of its losses, a mirror's R, bulk absorption),
+  // q = 0 for any other photon (no eye path could have found it instead), and for photons with
+  // mis_max_vertices or more scattering vertices (eye paths stop continuing there).
+  template <bool mis = false, class hook>
   void trace(uint64_t stream, int batch, tallies& t, hook&& on_hit) const {
     pcg32 rng(st_.seed, stream);
     ++t.batch_photons[batch];
@@ -60,6 +72,7 @@ class tracer {
     while (si + 1 < cumulative_.size() && u >= cumulative_[si]) ++si;
     const emission e = s_.sources()[si]->sample(rng);
     media_stack media = s_.source_media(si);
+    double q = mis ? source_q_[si] : 0.0;
     vec3 o = e.position, d = e.direction;
     const auto& surfaces = s_.surfaces();
     const auto& mediums = s_.media();
@@ -78,6 +91,7 @@ class tracer {
           ++t.ledger.absorbed_bulk[cur];
           return;
         }
+        if (mis && q > 0.0) q *= std::exp(-mediums[cur].absorption_per_mm * h.t);
       }
       if (!hit) {
         for (const entrance_port& port : s_.entrances())
@@ -91,7 +105,7 @@ class tracer {
 
       const surface& sf = surfaces[h.surface];
       const double cos_d = d.dot(h.ng);  // < 0: arriving on the side the normal points to
-      on_hit(h, d);
+      on_hit(h, d, bounces < mis_max_vertices ? q : 0.0);
 
       if (sf.detector >= 0) {
         const detector_locator& df = frames_[sf.detector];
@@ -125,6 +139,7 @@ class tracer {
         return;
       }
       if (r.kind == scatter_kind::transmitted) media = c.after;
+      if (mis) q = r.specular ? q * r.survival : 0.0;
       d = r.dir;
       o = scene::offset_origin(h.p, h.ng, d);
     }
@@ -135,6 +150,10 @@ class tracer {
   const trace_settings& st_;
   std::vector<detector_locator> frames_;
   std::vector<double> cumulative_;
+  std::vector<double> source_q_;
+
+ public:
+  int mis_max_vertices = 1 << 30;
 };
 
 }  // namespace lg

@@ -248,6 +248,18 @@ void scene::commit() {
   for (const auto& s : sources_) source_media_.push_back(media_at(s->reference_point()));
 }
 
+const surface_regions& scene::regions() const {
+  std::call_once(regions_once_, [&] {
+    for (const geometry_record& g : geometries_) {
+      std::vector<int32_t> face_surface(g.info.size());
+      for (size_t f = 0; f < g.info.size(); ++f) face_surface[f] = g.info[f].surface;
+      regions_.add_mesh(g.vertices, g.triangles, face_surface);
+    }
+    regions_.finish();
+  });
+  return regions_;
+}
+
 size_t scene::triangle_count() const {
   size_t n = 0;
   for (const auto& g : geometries_) n += g.triangles.size();
@@ -303,6 +315,7 @@ bool scene::trace(RTCRayHit& rh, RTCIntersectContext& ctx, ray_hit& hit) const {
   // Embree's geometric normal follows the winding order, like ours; it is in the cache.
   hit.ng = vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
   hit.geom = rh.hit.geomID;
+  hit.prim = rh.hit.primID;
   // From the float ray Embree traced, so t matches its origin and direction.
   const vec3 of(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z), df(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
   hit.p = of + hit.t * df;

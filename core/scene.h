@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "core/material.h"
 #include "core/mesh.h"
 #include "core/source.h"
+#include "core/surface_regions.h"
 
 namespace lg {
 
@@ -50,6 +52,7 @@ struct ray_hit {
   vec3 ng;       // unit geometric normal as the mesh is wound (outward for solids)
   int surface;
   unsigned geom;  // Embree geometry id
+  unsigned prim;  // triangle within it
 };
 
 inline constexpr int max_media_depth = 8;
@@ -133,6 +136,9 @@ class scene {
   RTCScene embree_scene() const { return rtc_scene_; }
   // Media enclosing point p (ray-cast parity per solid), innermost last.
   media_stack media_at(const vec3& p) const;
+  // The smooth patches of the surfaces and their boundaries (built on first use: only
+  // density estimation needs them).
+  const surface_regions& regions() const;
 
  private:
   // What a hit needs of its triangle beyond Embree's own hit record, in 40 bytes:
@@ -176,6 +182,8 @@ class scene {
   Eigen::AlignedBox3d bounds_;
   double object_area_ = 0.0;
   std::vector<geometry_record> geometries_;  // indexed by Embree geomID
+  mutable std::once_flag regions_once_;
+  mutable surface_regions regions_;
 };
 
 }  // namespace lg

@@ -46,6 +46,110 @@ void check_detector_budget(const spec_node& root, const solver_settings& s) {
   }
 }
 
+void read_solver(const spec_node& root, const std::shared_ptr<spec_context>& ctx, const scene& scn,
+                 solver_settings& s) {
+  const json empty = json::object();
+  const spec_node solver = root.has("solver") ? root.child("solver")
+                                              : spec_node(ctx, &empty, json::json_pointer("/solver"));
+  solver.require_object();
+  const std::string method = solver.string("method", "auto");
+  if (method == "auto") s.method = solver_method::automatic;
+  else if (method == "sppm") s.method = solver_method::sppm;
+  else if (method == "forward") s.method = solver_method::forward;
+  else if (method == "path") s.method = solver_method::path;
+  else solver.fail_key("method", "unknown method '" + method + "' (valid: auto, sppm, forward, path)");
+  const bool forward = s.method == solver_method::forward, path = s.method == solver_method::path;
+  const bool merging = !forward && !path;
+  // A key that the method does not read is an error naming the method.
+  const auto only = [&](const char* key, bool allowed, const char* who) {
+    if (!allowed && solver.has(key))
+      solver.fail_key(key, std::string("is ") + who + " setting; method is '" + method + "'");
+    return allowed;
+  };
+  s.seed = uint64_t(solver.integer_in("seed", int64_t(s.seed), 0, INT64_MAX));
+  s.threads = int(solver.integer_in("threads", s.threads, 0, 1024));
+  s.time_limit_s = solver.number_in("time_limit_s", 0.0, 0.0, 1e9);
+  s.target_error = solver.number_in("target_error", 0.0, 0.0, 1.0, false, true);
+  s.confidence = solver.number_in("confidence", s.confidence, 0.0, 1.0, true, true);
+  // With a time limit or a target error, passes and photons are upper bounds (0: none).
+  const bool limited = s.time_limit_s > 0.0 || s.target_error > 0.0;
+  const int64_t lowest = limited ? 0 : 1;
+  if (only("max_bounces", !path, "a photon")) {
+    s.max_bounces = int(solver.integer_in("max_bounces", s.max_bounces, 1, 100'000'000));
+    s.batches = int(solver.integer_in("batches", s.batches, 2, 1024));
+  }
+  only("batches", !path, "a photon");
+  only("photons", !path, "a photon");
+  if (forward)
+    s.photons = uint64_t(solver.integer_in("photons", limited ? 0 : int64_t(s.photons), lowest,
+                                           1'000'000'000'000));
+  if (only("passes", !forward, "an eye-path")) {
+    s.passes = int(solver.integer_in("passes", limited && !solver.has("photons") ? 0 : s.passes,
+                                     lowest, 1'000'000));
+    s.replicates = int(solver.integer_in("replicates", s.replicates, 2, 256));
+  }
+  only("replicates", !forward, "an eye-path");
+  if (only("samples_per_pass", path, "a path"))
+    s.samples_per_pass = int(solver.integer_in("samples_per_pass", 1, 1, 1'000'000));
+  if (only("max_depth", !forward, "an eye-path"))
+    s.max_depth = int(solver.integer_in("max_depth", s.max_depth, 1, 1'000'000));
+  if (only("photons_per_pass", merging, "an sppm/auto")) {
+    const bool given_photons = solver.has("photons");
+    const uint64_t photons = given_photons ? uint64_t(solver.integer_in("photons", std::nullopt, lowest,
+                                                                        1'000'000'000'000))
+                                           : 0;
+    size_t eye_points = 0;
+    for (const auto& c : scn.cameras()) eye_points += size_t(c.pixel_count());
+    for (const auto& det : scn.detectors()) eye_points += size_t(det.cell_count());
+    uint64_t fallback = s.pass_photons(eye_points);
+    if (s.passes > 0 && photons > 0) fallback = (photons + uint64_t(s.passes) - 1) / uint64_t(s.passes);
+    else if (s.passes > 0 && !limited) fallback = (s.photons + uint64_t(s.passes) - 1) / uint64_t(s.passes);
+    s.photons_per_pass =
+        uint64_t(solver.integer_in("photons_per_pass", int64_t(fallback), 1, 1'000'000'000'000));
+    // Both may be given when they agree (as in a resolved spec written by a run).
+    if (photons > 0 && solver.has("photons_per_pass") && s.passes > 0 &&
+        s.photons_per_pass * uint64_t(s.passes) != photons)
+      solver.fail_key("photons_per_pass", "photons must equal passes x photons_per_pass (" +
+                                              std::to_string(s.photons_per_pass * uint64_t(s.passes)) +
+                                              "), or give only one of them");
+    if (s.passes == 0 && photons > 0) {
+      s.passes = int(std::min<uint64_t>(1'000'000, (photons + s.photons_per_pass - 1) / s.photons_per_pass));
+      solver.record("passes", s.passes);
+    }
+    s.photons = uint64_t(s.passes) * s.photons_per_pass;
+    solver.record("photons", s.photons);
+  }
+  if (!path && s.photons > 0 && uint64_t(s.batches) > s.photons)
+    solver.fail_key("batches", "must not exceed the photon count (" + std::to_string(s.photons) + ")");
+  if (only("kernel_schedule", merging, "an sppm/auto")) {
+    const std::string k = solver.string("kernel_schedule", "adaptive");
+    if (k == "adaptive") s.schedule = kernel_schedule::adaptive;
+    else if (k == "classic") s.schedule = kernel_schedule::classic;
+    else solver.fail_key("kernel_schedule", "unknown schedule '" + k + "' (valid: adaptive, classic)");
+  }
+  const bool classic = merging && s.schedule == kernel_schedule::classic;
+  if (merging && !classic)
+    for (const char* key : {"alpha", "alpha_cone"})
+      if (solver.has(key)) solver.fail_key(key, "is a kernel_schedule 'classic' setting (the schedule is 'adaptive')");
+  if (only("alpha", classic, "an sppm")) s.alpha = solver.number_in("alpha", s.alpha, 0.0, 1.0, true, true);
+  if (only("alpha_cone", classic, "an sppm"))
+    s.alpha_cone = solver.number_in("alpha_cone", s.alpha_cone, 0.0, 1.0, true, true);
+  if (only("initial_radius_mm", merging, "an sppm/auto") && solver.has("initial_radius_mm"))
+    s.initial_radius_mm = solver.number_in("initial_radius_mm", std::nullopt, 0.0, 1e9, true);
+  if (only("initial_cone_deg", merging, "an sppm/auto") && solver.has("initial_cone_deg"))
+    s.initial_cone_deg = solver.number_in("initial_cone_deg", std::nullopt, 0.0, 90.0, true, true);
+  if (only("max_specular_depth", merging, "an sppm/auto"))
+    s.max_specular_depth = int(solver.integer_in("max_specular_depth", s.max_specular_depth, 1, 100000));
+  if (only("cone_gathering", merging, "an sppm/auto")) s.cone_gathering = solver.boolean("cone_gathering", true);
+  if (forward && !scn.cameras().empty())
+    root.fail_key("detectors", "luminance cameras and meters need eye paths: method 'auto', 'sppm' or 'path'");
+  try {
+    s.check();
+  } catch (const std::invalid_argument& e) {
+    solver.fail(e.what());
+  }
+}
+
 }  // namespace
 
 design load_design(const std::string& path) {
@@ -89,83 +193,7 @@ design load_design_from_text(const std::string& text, const std::string& file,
   read_list("detectors", false, read_detector_entry);
 
   solver_settings& s = d.solver;
-  const json empty = json::object();
-  const spec_node solver = root.has("solver") ? root.child("solver")
-                                              : spec_node(ctx, &empty, json::json_pointer("/solver"));
-  solver.require_object();
-  const std::string method = solver.string("method", "sppm");
-  if (method == "sppm")
-    s.method = solver_method::sppm;
-  else if (method == "forward")
-    s.method = solver_method::forward;
-  else if (method == "path")
-    s.method = solver_method::path;
-  else
-    solver.fail_key("method", "unknown method '" + method + "' (valid: sppm, forward, path)");
-  s.seed = uint64_t(solver.integer_in("seed", int64_t(s.seed), 0, INT64_MAX));
-  s.threads = int(solver.integer_in("threads", s.threads, 0, 1024));
-  if (s.method == solver_method::path) {
-    for (const char* key : {"photons", "max_bounces", "batches"})
-      if (solver.has(key)) solver.fail_key(key, "is a photon setting; method 'path' traces none");
-  } else {
-    s.photons = uint64_t(solver.integer_in("photons", int64_t(s.photons), 1, 1'000'000'000'000));
-    s.max_bounces = int(solver.integer_in("max_bounces", s.max_bounces, 1, 100'000'000));
-    s.batches = int(solver.integer_in("batches", s.batches, 2, 1024));
-    if (uint64_t(s.batches) > s.photons)
-      solver.fail_key("batches", "must not exceed the photon count (" + std::to_string(s.photons) + ")");
-  }
-
-  sppm_settings& p = s.sppm;
-  const bool sppm = s.method == solver_method::sppm, path = s.method == solver_method::path;
-  const auto sppm_only = [&](const char* key) {
-    if (!sppm && solver.has(key)) solver.fail_key(key, "is an sppm setting; method is '" + method + "'");
-    return sppm;
-  };
-  const auto path_only = [&](const char* key) {
-    if (!path && solver.has(key)) solver.fail_key(key, "is a path setting; method is '" + method + "'");
-    return path;
-  };
-  if (path) {
-    path_settings& q = s.path;
-    q.passes = int(solver.integer_in("passes", q.passes, 1, 1'000'000));
-    q.time_limit_s = solver.number_in("time_limit_s", 0.0, 0.0, HUGE_VAL);
-    q.seed = s.seed;
-    q.threads = s.threads;
-  } else if (sppm_only("passes")) {
-    p.passes = int(solver.integer_in("passes", p.passes, 1, 1'000'000));
-  }
-  if (path_only("samples_per_pass"))
-    s.path.samples_per_pass = int(solver.integer_in("samples_per_pass", 1, 1, 1'000'000));
-  if (path_only("max_depth")) s.path.max_depth = int(solver.integer_in("max_depth", 1000, 1, 1'000'000));
-  if (sppm_only("photons_per_pass")) {
-    const bool both = solver.has("photons_per_pass") && solver.has("photons");
-    const int64_t fallback = int64_t((s.photons + uint64_t(p.passes) - 1) / uint64_t(p.passes));
-    p.photons_per_pass = uint64_t(solver.integer_in("photons_per_pass", fallback, 1, 1'000'000'000'000));
-    // Both may be given when they agree (as in a resolved spec written by a run).
-    if (both && p.photons_per_pass * uint64_t(p.passes) != s.photons)
-      solver.fail_key("photons_per_pass", "photons must equal passes x photons_per_pass (" +
-                                              std::to_string(p.photons_per_pass * uint64_t(p.passes)) +
-                                              "), or give only one of them");
-    s.photons = p.photons_per_pass * uint64_t(p.passes);
-    solver.record("photons", s.photons);
-  }
-  if (sppm_only("alpha")) p.alpha = solver.number_in("alpha", p.alpha, 0.0, 1.0, true, true);
-  if (sppm_only("alpha_cone")) p.alpha_cone = solver.number_in("alpha_cone", p.alpha_cone, 0.0, 1.0, true, true);
-  if (sppm_only("initial_radius_mm") && solver.has("initial_radius_mm"))
-    p.initial_radius_mm = solver.number_in("initial_radius_mm", std::nullopt, 0.0, HUGE_VAL, true);
-  if (sppm_only("initial_cone_deg") && solver.has("initial_cone_deg"))
-    p.initial_cone_deg = solver.number_in("initial_cone_deg", std::nullopt, 0.0, 90.0, true, true);
-  if (sppm_only("max_specular_depth"))
-    p.max_specular_depth = int(solver.integer_in("max_specular_depth", p.max_specular_depth, 1, 100000));
-  if (!path && sppm_only("time_limit_s")) p.time_limit_s = solver.number_in("time_limit_s", 0.0, 0.0, HUGE_VAL);
-  if (sppm_only("cone_gathering")) p.cone_gathering = solver.boolean("cone_gathering", true);
-  p.seed = s.seed;
-  p.threads = s.threads;
-  p.max_bounces = s.max_bounces;
-  p.batches = s.batches;
-  if (s.method == solver_method::forward && !d.scn->cameras().empty())
-    root.fail_key("detectors", "luminance cameras need method 'sppm' or 'path'");
-
+  read_solver(root, ctx, *d.scn, s);
   check_detector_budget(root, s);
   d.variants = read_variants(root);
   report_unknown_keys(*ctx);

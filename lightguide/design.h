@@ -15,46 +15,42 @@
 #include <string>
 
 #include "core/scene.h"
-#include "core/path_tracer.h"
-#include "core/sppm.h"
+#include "core/solver_settings.h"
 #include "lightguide/spec_node.h"
 #include "lightguide/variants.h"
 
 namespace lg {
 
-// Solver keys, with their defaults in one place (sppm_settings holds the SPPM ones).
-//   method              string   "sppm"   sppm | forward (histogram photon tracer) | path (eye
-//                                         path tracer with next-event estimation, to compare)
-//   photons             integer  1000000  total photons: forward traces them; sppm splits
-//                                         them over its passes unless photons_per_pass is set
+// Solver keys (defaults in core/solver_settings.h):
+//   method              string   "auto"   auto | sppm | forward | path (core/integrator.h)
 //   seed                integer  1        >= 0; same spec and seed, same result
 //   threads             integer  0        [0, 1024], 0 = all cores
-//   max_bounces         integer  10000    photon surface interactions before termination
-//   batches             integer  16       [2, 1024] batches for histogram standard errors
-//   passes              integer  32       sppm passes
-//   photons_per_pass    integer  photons / passes
-//   alpha               number   2/3      (0, 1) surface kernel shrink factor
-//   alpha_cone          number   1/2      (0, 1) cone kernel (4-D) shrink factor
-//   initial_radius_mm   number   auto     > 0: from scene area and photons per pass
-//   initial_cone_deg    number   auto     (0, 90): 20 degrees
-//   max_specular_depth  integer  8        >= 1: specular vertices before the cone estimate
+//   passes              integer  32       sppm, auto, path: passes (an upper bound when a time
+//                                         limit or target error is set; then 0 = none)
+//   photons             integer  1000000  forward: photons in all; sppm, auto: spread over the
+//                                         passes unless photons_per_pass is set
+//   photons_per_pass    integer  photons / passes (open-ended runs: chosen by the program)
 //   time_limit_s        number   0        >= 0, 0 = none: stop after the pass that crosses it
+//   target_error        number   0        [0, 1), 0 = none: stop once the error bound of every
+//                                         camera mean and detector flux is below this share of it
+//   confidence          number   0.95     (0, 1): of every error bound
+//   max_bounces         integer  10000    photon surface interactions before termination
+//   batches             integer  16       [2, 1024] photon batches for histogram errors
+//   replicates          integer  8        [2, 256] sppm, auto, path: independent groups of
+//                                         passes for error bars (core/replicate_stats.h)
+//   kernel_schedule     string   "adaptive"  sppm, auto: adaptive | classic (core/kernel_estimate.h)
+//   alpha               number   2/3      classic: (0, 1) surface kernel shrink factor
+//   alpha_cone          number   1/2      classic: (0, 1) cone kernel (4-D) shrink factor
+//   initial_radius_mm   number   auto     > 0: first kernel radius (auto: the eye sample's
+//                                         footprint; classic: from scene area and photons)
+//   initial_cone_deg    number   auto     (0, 90): first cone half-angle (auto: the footprint;
+//                                         classic: 20 degrees)
+//   max_specular_depth  integer  8        >= 1: specular vertices before merging photons
 //   cone_gathering      boolean  true     false drops paths at the depth limit (pbrt-v4 SPPM)
 //   samples_per_pass    integer  1        path: samples per pixel or detector cell per pass
-//   max_depth           integer  1000     path: vertices per eye path (Russian roulette too)
-// passes and time_limit_s apply to path as well.
-enum class solver_method { sppm, forward, path };
-
-struct solver_settings {
-  solver_method method = solver_method::sppm;
-  uint64_t photons = 1'000'000;
-  uint64_t seed = 1;
-  int threads = 0;
-  int max_bounces = 10'000;
-  int batches = 16;
-  sppm_settings sppm;  // passes, photons_per_pass, kernels, depth, time limit
-  path_settings path;  // passes, samples_per_pass, max_depth, time limit
-};
+//   max_depth           integer  1000     path, auto: vertices per eye path
+// With only time_limit_s or target_error (no passes or photons), a run goes on pass after pass
+// until it is met.
 
 struct design {
   std::string name;

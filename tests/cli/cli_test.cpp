@@ -93,13 +93,16 @@ TEST_P(example_run, runs_with_closed_ledger_and_complete_outputs) {
     while (std::getline(csv, line)) {
       if (line.empty() || line[0] == '#') continue;
       if (!header) {
-        EXPECT_EQ(line, "x_mm,y_mm,illuminance_lux,stderr_lux");
+        EXPECT_EQ(line, "x_mm,y_mm,illuminance_lux,stderr_lux,bias_lux,error_lux");
         header = true;
         continue;
       }
-      double x, y, e, se;
-      ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &x, &y, &e, &se), 4) << line;
+      double x, y, e, se, bias, err;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &x, &y, &e, &se, &bias, &err), 6) << line;
       EXPECT_GE(se, 0.0);
+      // The bound covers at least the noise and the estimated bias.
+      EXPECT_GE(err, std::abs(bias)) << line;
+      EXPECT_GE(err, se) << line;
       total += e;
       ++rows;
     }

@@ -1,5 +1,5 @@
 // Checkpoints and `run --resume`: a run stopped part way and resumed gives byte-identical
-// results to the uninterrupted run with the same seed, for the forward tracer and SPPM; bad
+// results to the uninterrupted run with the same seed, for every method; bad
 // or stale checkpoints are errors (exit 2) that name the file.
 #include <gtest/gtest.h>
 
@@ -49,9 +49,14 @@ void expect_resume_matches_uninterrupted(const json& solver, const std::string& 
   ASSERT_TRUE(fs::exists(parts / "checkpoint.lgck"));
   const json partial = read_json(parts / "summary.json");
   EXPECT_FALSE(partial["complete"].get<bool>());
-  EXPECT_TRUE(partial["ledger"]["closes"].get<bool>());
-  EXPECT_LT(partial["ledger"]["photons"]["emitted"].get<uint64_t>(),
-            read_json(whole / "summary.json")["ledger"]["photons"]["emitted"].get<uint64_t>());
+  const json full = read_json(whole / "summary.json");
+  if (partial["ledger"].is_null()) {  // path: no photons
+    EXPECT_LT(partial["solver"]["passes_done"].get<int>(), full["solver"]["passes_done"].get<int>());
+  } else {
+    EXPECT_TRUE(partial["ledger"]["closes"].get<bool>());
+    EXPECT_LT(partial["ledger"]["photons"]["emitted"].get<uint64_t>(),
+              full["ledger"]["photons"]["emitted"].get<uint64_t>());
+  }
 
   // Resumed on one thread (the first part used all cores): nothing may depend on that.
   r = run_lightguide("run --resume " + parts.string() + " -q --threads 1");
@@ -108,10 +113,16 @@ TEST(resume, refuses_changed_spec_missing_or_damaged_checkpoints) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("no checkpoint"), std::string::npos) << r.out;
   EXPECT_EQ(run_lightguide("run " + spec.string() + " --resume " + out.string()).code, 2);
-  const fs::path path_spec = small_spec(dir / "path", {{"method", "path"}, {"passes", 2}});
-  r = run_lightguide("run " + path_spec.string() + " -o " + (dir / "p").string() + " --checkpoint-every 1");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("needs the sppm or forward solver"), std::string::npos) << r.out;
+}
+
+TEST(resume, path_run_stopped_and_resumed_is_byte_identical) {
+  expect_resume_matches_uninterrupted({{"method", "path"}, {"passes", 12}, {"seed", 5}}, "path", "");
+}
+
+TEST(resume, auto_run_stopped_and_resumed_is_byte_identical) {
+  expect_resume_matches_uninterrupted(
+      {{"method", "auto"}, {"passes", 10}, {"photons_per_pass", 3000}, {"seed", 13}}, "auto",
+      " --checkpoint-every 3");
 }
 
 }  // namespace

@@ -7,7 +7,8 @@
 
 #include "core/photon_tracer.h"
 #include "core/scene.h"
-#include "core/sppm.h"
+#include "core/integrator.h"
+#include "tests/core/solver_util.h"
 #include "tests/core/stats.h"
 
 namespace lg {
@@ -137,29 +138,25 @@ TEST(cylinder_detector, sppm_irradiance_matches_the_closed_form) {
   const double flux = 100.0, zs = -8.0;
   s.add_source(make_point_source(flux, d.center + zs * d.normal));
   s.commit();
-  sppm_settings st;
-  st.passes = 48;  // enough passes that each cell's error estimate is itself good to ~10 %
-  st.photons_per_pass = 20'000;
-  st.seed = test::test_seed();
-  st.threads = 2;
-  const sppm_result r = run_sppm(s, st);
+  solver_settings st = test::solver(solver_method::sppm, 48, 20'000);
+  st.replicates = 24;  // enough that each cell's error estimate is itself good to ~15 %
+  const solver_output r = run_solver(s, st);
   const std::vector<double> p = cell_fractions(d, zs);
   // Kernels shrink below a tenth of a cell within a few passes; the remaining blur bias
   // (curvature of E over a kernel) is far below the pass-spread error at this photon count.
-  const double z = test::z_bound(d.cell_count() + 1) * (1.0 + 3.0 / (4.0 * (st.passes - 1)));
+  const double z = test::t_bound(d.cell_count() + 1, st.replicates);
   double total = 0.0;
+  const auto& cells = r.detectors[0].cells.pixels;
   for (int k = 0; k < d.cell_count(); ++k) {
     const double exact = p[size_t(k)] * flux * 1e6 / d.cell_area_mm2();
     total += p[size_t(k)] * flux;
-    EXPECT_LE(std::abs(r.detectors[0].value[size_t(k)] - exact), z * r.detectors[0].stderr_[size_t(k)])
-        << "cell " << k << ": sppm " << r.detectors[0].value[size_t(k)] << " +- "
-        << r.detectors[0].stderr_[size_t(k)] << ", exact " << exact;
+    EXPECT_LE(std::abs(cells[size_t(k)].value - exact), z * cells[size_t(k)].stderr_)
+        << "cell " << k << ": sppm " << cells[size_t(k)].value << " +- "
+        << cells[size_t(k)].stderr_ << ", exact " << exact;
   }
-  EXPECT_LE(std::abs(r.detector_flux_lm[0] - total), z * r.detector_flux_stderr_lm[0])
-      << "flux " << r.detector_flux_lm[0] << " +- " << r.detector_flux_stderr_lm[0] << ", exact "
-      << total;
-  std::printf("  flux: sppm %.4f +- %.4f lm, exact %.4f lm\n", r.detector_flux_lm[0],
-              r.detector_flux_stderr_lm[0], total);
+  const estimate& f = r.detectors[0].flux_lm;
+  EXPECT_LE(std::abs(f.value - total), z * f.stderr_) << "flux " << f.value << " +- " << f.stderr_ << ", exact " << total;
+  std::printf("  flux: sppm %.4f +- %.4f lm, exact %.4f lm\n", f.value, f.stderr_, total);
 }
 
 }  // namespace

@@ -3,20 +3,14 @@
 
 #include <cstdio>
 
-#include "core/path_tracer.h"
+#include "core/integrator.h"
 #include "core/shapes.h"
-#include "tests/core/stats.h"
+#include "tests/core/solver_util.h"
 
 namespace lg {
 namespace {
 
-path_settings settings(int passes) {
-  path_settings st;
-  st.passes = passes;
-  st.seed = test::test_seed();
-  st.threads = 2;
-  return st;
-}
+solver_settings settings(int passes) { return test::solver(solver_method::path, passes, 0); }
 
 luminance_camera camera(const vec3& pos, const vec3& at, const vec3& up, double fov, int n) {
   luminance_camera c;
@@ -29,17 +23,17 @@ luminance_camera camera(const vec3& pos, const vec3& at, const vec3& up, double 
   return c;
 }
 
-// Each pixel within a Bonferroni bound of its pass-spread error.
-void expect_all(const sppm_image& img, double expected, int passes, const char* what) {
-  const int m = int(img.value.size());
-  const double z = test::z_bound(m), bound = z + (z * z * z + z) / (4.0 * (passes - 1));
+// Each pixel within a Bonferroni bound of its replicate error.
+void expect_all(const image_estimate& img, double expected, int replicates, const char* what) {
+  const int m = int(img.pixels.size());
+  const double bound = test::t_bound(m, replicates);
   double worst = 0.0, rel = 0.0;
   for (int k = 0; k < m; ++k) {
-    rel += (img.value[size_t(k)] / expected - 1.0) / m;
-    const double dev = (img.value[size_t(k)] - expected) / std::max(img.stderr_[size_t(k)], 1e-12 * expected);
+    const estimate& e = img.pixels[size_t(k)];
+    rel += (e.value / expected - 1.0) / m;
+    const double dev = (e.value - expected) / std::max(e.stderr_, 1e-12 * expected);
     worst = std::max(worst, std::abs(dev));
-    EXPECT_LE(std::abs(dev), bound) << what << " pixel " << k << ": " << img.value[size_t(k)]
-                                    << " vs " << expected;
+    EXPECT_LE(std::abs(dev), bound) << what << " pixel " << k << ": " << e.value << " vs " << expected;
   }
   std::printf("  %s: worst pixel %.2f sigma (bound %.2f), mean relative deviation %+.4f\n", what,
               worst, bound, rel);
@@ -55,11 +49,11 @@ TEST(path_tracer, sees_emitter_directly_and_through_a_mirror) {
   s.add_camera(camera({0, 0, 50}, vec3::Zero(), vec3::UnitY(), 20.0, 4));   // at the mirror
   s.add_camera(camera({0, 0, 50}, {0, 0, 100}, vec3::UnitY(), 20.0, 4));    // at the emitter
   s.commit();
-  const path_result r = run_path_tracer(s, settings(4));
+  const solver_output r = run_solver(s, settings(8));
   const double m_over_pi = flux / (side * side * 1e-6) / pi;
   // Purely specular chains: exact, no noise.
-  for (double v : r.cameras[0].value) EXPECT_NEAR(v, R * m_over_pi, 1e-9 * m_over_pi);
-  for (double v : r.cameras[1].value) EXPECT_NEAR(v, m_over_pi, 1e-9 * m_over_pi);
+  for (double v : test::values(r.cameras[0])) EXPECT_NEAR(v, R * m_over_pi, 1e-9 * m_over_pi);
+  for (double v : test::values(r.cameras[1])) EXPECT_NEAR(v, m_over_pi, 1e-9 * m_over_pi);
 }
 
 TEST(path_tracer, diffuse_furnace_with_next_event_estimation) {
@@ -73,8 +67,8 @@ TEST(path_tracer, diffuse_furnace_with_next_event_estimation) {
   s.add_camera(camera(vec3::Zero(), {1, 0.3, 0.2}, vec3::UnitZ(), 60.0, 5));
   s.commit();
   const int passes = 64;
-  const path_result r = run_path_tracer(s, settings(passes));
-  expect_all(r.cameras[0], flux / (area * 1e-6) / pi / (1.0 - a), passes, "path furnace");
+  const solver_output r = run_solver(s, settings(passes));
+  expect_all(r.cameras[0], flux / (area * 1e-6) / pi / (1.0 - a), 8, "path furnace");
 }
 
 TEST(path_tracer, irradiance_under_a_point_source) {
@@ -90,7 +84,7 @@ TEST(path_tracer, irradiance_under_a_point_source) {
   s.add_source(make_point_source(flux, {0, 0, h}));
   s.commit();
   const int passes = 64;
-  const path_result r = run_path_tracer(s, settings(passes));
+  const solver_output r = run_solver(s, settings(passes));
   // Every NEE sample of a point source is exact; only the cosine-sampled bounce is random, and
   // here nothing bounces: the estimate must equal the analytic cell average up to jitter.
   const double I = flux / (4.0 * pi);
@@ -101,7 +95,7 @@ TEST(path_tracer, irradiance_under_a_point_source) {
       const double x = (i + 0.5) * 10.0 / n, y = (j + 0.5) * 10.0 / n;
       analytic += I * h / std::pow(h * h + x * x + y * y, 1.5) * 1e6 / (n * n);
     }
-  expect_all(r.detectors[0], analytic, passes, "path point source");
+  expect_all(r.detectors[0].cells, analytic, 8, "path point source");
 }
 
 }  // namespace

@@ -8,27 +8,21 @@
 #include <numeric>
 #include <set>
 
+#include "core/integrator.h"
+#include "core/kernel_estimate.h"
 #include "core/shapes.h"
-#include "core/sppm.h"
-#include "tests/core/stats.h"
+#include "tests/core/solver_util.h"
 
 namespace lg {
 namespace {
 
-// Bonferroni bound for m comparisons whose errors are estimated from `passes` samples: the
-// normal quantile widened by the t(passes-1) tail (Cornish-Fisher first term).
-double t_bound(int m, int passes) {
-  const double z = test::z_bound(m);
-  const double nu = std::max(1, passes - 1);
-  return z + (z * z * z + z) / (4.0 * nu);
-}
+using test::t_bound;
 
-sppm_settings base_settings(int passes, uint64_t photons_per_pass) {
-  sppm_settings st;
-  st.passes = passes;
-  st.photons_per_pass = photons_per_pass;
-  st.seed = test::test_seed();
-  st.threads = 2;
+// Photon merging as pbrt-v4 and the first lightguide did it (kernels only shrink), for the
+// tests whose expected values assume the initial kernels bound every later one.
+solver_settings base_settings(int passes, uint64_t photons_per_pass) {
+  solver_settings st = test::solver(solver_method::sppm, passes, photons_per_pass);
+  st.schedule = kernel_schedule::classic;
   return st;
 }
 
@@ -53,22 +47,22 @@ int add_open_surface(scene& s, const std::string& id, triangle_mesh m, int mater
   return s.add_object(std::move(o));
 }
 
-// Checks each pixel against its expected value within the pass-spread error.
-void expect_pixels(const sppm_image& img, const std::vector<double>& expected,
-                   const std::vector<bool>& use, int passes, const std::string& what) {
+// Checks each pixel against its expected value within its replicate error.
+void expect_pixels(const image_estimate& img, const std::vector<double>& expected,
+                   const std::vector<bool>& use, int replicates, const std::string& what) {
   int m = 0;
   for (bool u : use) m += u;
   ASSERT_GT(m, 0);
-  const double bound = t_bound(m, passes);
+  const double bound = t_bound(m, replicates);
   double worst = 0.0, rel = 0.0, rel_var = 0.0;
-  for (size_t k = 0; k < img.value.size(); ++k) {
+  for (size_t k = 0; k < img.pixels.size(); ++k) {
     if (!use[k]) continue;
-    const double err = img.stderr_[k];
-    rel += (img.value[k] / expected[k] - 1.0) / m;
+    const double v = img.pixels[k].value, err = img.pixels[k].stderr_;
+    rel += (v / expected[k] - 1.0) / m;
     rel_var += std::pow(err / expected[k], 2) / (double(m) * m);
-    const double z = (img.value[k] - expected[k]) / std::max(err, 1e-12 * expected[k]);
+    const double z = (v - expected[k]) / std::max(err, 1e-12 * expected[k]);
     worst = std::max(worst, std::abs(z));
-    EXPECT_LE(std::abs(z), bound) << what << " pixel " << k << ": " << img.value[k] << " vs "
+    EXPECT_LE(std::abs(z), bound) << what << " pixel " << k << ": " << v << " vs "
                                   << expected[k] << " +- " << err;
   }
   std::printf("  %s: %d pixels, worst deviation %.2f sigma (bound %.2f), mean relative "
@@ -83,9 +77,9 @@ TEST(sppm, camera_sees_lambertian_emitter_as_m_over_pi) {
   s.add_source(make_lambertian_rect(flux, vec3::Zero(), vec3::UnitZ(), vec3::UnitY(), side, side));
   s.add_camera(make_camera({0, 0, 100}, vec3::Zero(), vec3::UnitY(), 20.0, 8, 8));
   s.commit();
-  const sppm_result r = run_sppm(s, base_settings(4, 1000));
+  const solver_output r = run_solver(s, base_settings(4, 1000));
   const double expected = flux / (side * side * 1e-6) / pi;  // M / pi in cd/m^2
-  for (double v : r.cameras[0].value) EXPECT_NEAR(v, expected, 1e-9 * expected);
+  for (double v : test::values(r.cameras[0])) EXPECT_NEAR(v, expected, 1e-9 * expected);
 }
 
 TEST(sppm, plane_mirror_seen_through_the_cone_estimator_gives_r_m_over_pi) {
@@ -99,13 +93,13 @@ TEST(sppm, plane_mirror_seen_through_the_cone_estimator_gives_r_m_over_pi) {
   s.add_source(make_lambertian_rect(flux, {0, 0, 100}, -vec3::UnitZ(), vec3::UnitY(), side, side));
   s.add_camera(make_camera({0, 0, 50}, vec3::Zero(), vec3::UnitY(), 20.0, 6, 6));
   s.commit();
-  sppm_settings st = base_settings(24, 40000);
+  solver_settings st = base_settings(24, 40000);
   st.max_specular_depth = 1;
-  const sppm_result r = run_sppm(s, st);
+  const solver_output r = run_solver(s, st);
   const double m_over_pi = flux / (side * side * 1e-6) / pi;
-  const size_t n = r.cameras[0].value.size();
+  const size_t n = r.cameras[0].pixels.size();
   expect_pixels(r.cameras[0], std::vector<double>(n, R * m_over_pi), std::vector<bool>(n, true),
-                st.passes, "mirror R M/pi");
+                st.replicates, "mirror R M/pi");
 }
 
 // --- Square mirror tube: each pixel sees R^n M / pi after n reflections ----------------------
@@ -158,16 +152,16 @@ TEST(sppm, square_mirror_tube_pixels_see_r_to_the_n) {
   s.add_camera(cam);
   s.commit();
 
-  sppm_settings st = base_settings(16, 400000);
+  solver_settings st = base_settings(16, 400000);
   st.max_specular_depth = 2;
   st.initial_radius_mm = 3.0;
   st.initial_cone_deg = 3.0;
-  const sppm_result on = run_sppm(s, st);
-  sppm_settings st_off = st;  // without cones only direct emission remains: few photons do
+  const solver_output on = run_solver(s, st);
+  solver_settings st_off = st;  // without cones only direct emission remains: few photons do
   st_off.cone_gathering = false;
   st_off.passes = 2;
   st_off.photons_per_pass = 1000;
-  const sppm_result off = run_sppm(s, st_off);
+  const solver_output off = run_solver(s, st_off);
 
   // Expected value per pixel: average of R^n over sub-pixel rays. A pixel is tested when its
   // sub-pixel rays all make the same number of reflections n and, for n >= D, every direction
@@ -208,16 +202,16 @@ TEST(sppm, square_mirror_tube_pixels_see_r_to_the_n) {
     expected_off[size_t(k)] = n < st.max_specular_depth ? expected[size_t(k)] : 0.0;
   }
   ASSERT_GT(with_cone, 20) << "too few pixels rely on the cone estimator";
-  expect_pixels(on.cameras[0], expected, clean, st.passes, "tube R^n M/pi");
+  expect_pixels(on.cameras[0], expected, clean, st.replicates, "tube R^n M/pi");
 
   // Without cone gathering the light of every path longer than D is lost (pbrt-v4 SPPM): the
   // test measures how much of the image's light that is.
   double sum_on = 0.0, sum_off = 0.0, sum_exp = 0.0;
   for (size_t k = 0; k < expected.size(); ++k) {
-    sum_on += on.cameras[0].value[k];
-    sum_off += off.cameras[0].value[k];
+    sum_on += on.cameras[0].pixels[k].value;
+    sum_off += off.cameras[0].pixels[k].value;
     sum_exp += expected[k];
-    if (clean[k]) EXPECT_NEAR(off.cameras[0].value[k], expected_off[k], 1e-9 * expected[k]);
+    if (clean[k]) EXPECT_NEAR(off.cameras[0].pixels[k].value, expected_off[k], 1e-9 * expected[k]);
   }
   const double lost = 1.0 - sum_off / sum_on;
   std::printf("  cone gathering off loses %.1f%% of the image's luminance (D = %d); with cones the "
@@ -255,30 +249,30 @@ TEST(sppm, diffuse_furnace_gives_le_over_one_minus_albedo) {
   const double a = 0.5;
   furnace f;
   make_furnace(f, make_lambertian(a), 100.0);
-  const sppm_settings st = base_settings(16, 50000);
-  const sppm_result r = run_sppm(f.s, st);
-  const size_t n = r.cameras[0].value.size();
+  const solver_settings st = base_settings(16, 50000);
+  const solver_output r = run_solver(f.s, st);
+  const size_t n = r.cameras[0].pixels.size();
   expect_pixels(r.cameras[0], std::vector<double>(n, f.m_over_pi / (1.0 - a)),
-                std::vector<bool>(n, true), st.passes, "diffuse furnace");
+                std::vector<bool>(n, true), st.replicates, "diffuse furnace");
 }
 
 TEST(sppm, mirror_furnace_gives_le_over_one_minus_r) {
   const double R = 0.8;
   furnace f;
   make_furnace(f, make_mirror(R, 0.0), 100.0);
-  sppm_settings st = base_settings(16, 50000);
+  solver_settings st = base_settings(16, 50000);
   st.max_specular_depth = 4;  // eye paths would make about 1/(1-R) = 5 bounces
-  const sppm_result r = run_sppm(f.s, st);
-  const size_t n = r.cameras[0].value.size();
+  const solver_output r = run_solver(f.s, st);
+  const size_t n = r.cameras[0].pixels.size();
   expect_pixels(r.cameras[0], std::vector<double>(n, f.m_over_pi / (1.0 - R)),
-                std::vector<bool>(n, true), st.passes, "mirror furnace");
+                std::vector<bool>(n, true), st.replicates, "mirror furnace");
 }
 
 // --- Convergence rates ------------------------------------------------------------------------
 
 // Log-log slope of RMSE against passes over several seeds, with its standard error from the
 // spread of the per-seed slopes.
-void convergence_slope(furnace& f, double exact, sppm_settings st, double expected_slope,
+void convergence_slope(furnace& f, double exact, solver_settings st, double expected_slope,
                        const char* what) {
   const std::vector<int> passes = {8, 16, 32, 64, 128};
   const int seeds = 6;
@@ -289,10 +283,10 @@ void convergence_slope(furnace& f, double exact, sppm_settings st, double expect
     for (size_t i = 0; i < passes.size(); ++i) {
       st.passes = passes[i];
       st.seed = test::test_seed() + 1000 * uint64_t(seed) + uint64_t(i);
-      const sppm_result r = run_sppm(f.s, st);
+      const solver_output r = run_solver(f.s, st);
       double mse = 0.0;
-      for (double v : r.cameras[0].value) mse += (v - exact) * (v - exact);
-      mse /= double(r.cameras[0].value.size());
+      for (double v : test::values(r.cameras[0])) mse += (v - exact) * (v - exact);
+      mse /= double(r.cameras[0].pixels.size());
       pooled[i] += mse / seeds;
       x.push_back(std::log(double(passes[i])));
       y.push_back(0.5 * std::log(mse));
@@ -320,7 +314,7 @@ TEST(sppm, surface_kernel_rmse_falls_as_passes_to_minus_one_third) {
   const double a = 0.5;
   furnace f;
   make_furnace(f, make_lambertian(a), 100.0);
-  sppm_settings st = base_settings(8, 2000);
+  solver_settings st = base_settings(8, 2000);
   convergence_slope(f, f.m_over_pi / (1.0 - a), st, -1.0 / 3.0, "surface");
 }
 
@@ -328,7 +322,7 @@ TEST(sppm, cone_kernel_rmse_falls_as_passes_to_minus_one_quarter) {
   const double R = 0.5;
   furnace f;
   make_furnace(f, make_mirror(R, 0.0), 100.0);
-  sppm_settings st = base_settings(8, 2000);
+  solver_settings st = base_settings(8, 2000);
   st.max_specular_depth = 1;
   convergence_slope(f, f.m_over_pi / (1.0 - R), st, -0.25, "cone");
 }
@@ -344,44 +338,46 @@ TEST(sppm, detector_irradiance_agrees_with_histogram) {
   s.add_detector(d);
   s.add_source(make_point_source(1000.0, {0, 0, 100}));
   s.commit();
-  const sppm_settings st = base_settings(32, 50000);
-  const sppm_result r = run_sppm(s, st);
+  const solver_settings st = base_settings(32, 50000);
+  const solver_output r = run_solver(s, st);
   const trace_result& h = r.photons;
   const double w = h.photon_flux_lm, lux = 1e6 / d.cell_area_mm2();
   const int cells = d.cell_count();
-  const double bound = t_bound(cells + 1, st.passes);
+  const double bound = t_bound(cells + 1, st.replicates);
+  const std::vector<double> value = test::values(r.detectors[0].cells), stderr_ = test::errors(r.detectors[0].cells);
   double worst = 0.0;
   for (int k = 0; k < cells; ++k) {
     // Histogram cell value and its binomial error; SPPM's from the pass spread.
     const double p = double(h.detectors[0].cell_total(k)) / double(h.ledger.emitted);
     const double hist = p * s.total_flux_lm() * lux;
     const double hist_err = test::binomial_sigma(p, h.ledger.emitted) * s.total_flux_lm() * lux;
-    const double err = std::hypot(hist_err, r.detectors[0].stderr_[k]);
-    const double z = (r.detectors[0].value[k] - hist) / err;
+    const double err = std::hypot(hist_err, stderr_[k]);
+    const double z = (value[k] - hist) / err;
     worst = std::max(worst, std::abs(z));
-    EXPECT_LE(std::abs(z), bound) << "cell " << k << ": sppm " << r.detectors[0].value[k]
+    EXPECT_LE(std::abs(z), bound) << "cell " << k << ": sppm " << value[k]
                                   << " histogram " << hist << " +- " << err;
   }
   const double hist_flux = double(h.detectors[0].total()) * w;
-  const double flux_err = std::hypot(r.detector_flux_stderr_lm[0],
+  const estimate& flux = r.detectors[0].flux_lm;
+  const double flux_err = std::hypot(flux.stderr_,
       test::binomial_sigma(hist_flux / s.total_flux_lm(), h.ledger.emitted) * s.total_flux_lm());
-  EXPECT_LE(std::abs(r.detector_flux_lm[0] - hist_flux), bound * flux_err);
+  EXPECT_LE(std::abs(flux.value - hist_flux), bound * flux_err);
   std::printf("  detector: worst cell %.2f sigma; flux sppm %.4f vs histogram %.4f lm\n", worst,
-              r.detector_flux_lm[0], hist_flux);
+              flux.value, hist_flux);
   EXPECT_TRUE(h.ledger.closes());
 }
 
 TEST(sppm, results_do_not_depend_on_thread_count) {
   furnace f;
   make_furnace(f, make_mirror(0.7, 0.2), 100.0);
-  sppm_settings st = base_settings(4, 5000);
+  solver_settings st = base_settings(4, 5000);
   st.max_specular_depth = 3;
   st.threads = 1;
-  const sppm_result a = run_sppm(f.s, st);
+  const solver_output a = run_solver(f.s, st);
   st.threads = 2;
-  const sppm_result b = run_sppm(f.s, st);
-  EXPECT_EQ(a.cameras[0].value, b.cameras[0].value);
-  EXPECT_EQ(a.cameras[0].stderr_, b.cameras[0].stderr_);
+  const solver_output b = run_solver(f.s, st);
+  EXPECT_EQ(test::values(a.cameras[0]), test::values(b.cameras[0]));
+  EXPECT_EQ(test::errors(a.cameras[0]), test::errors(b.cameras[0]));
   EXPECT_EQ(a.photons.ledger.emitted, b.photons.ledger.emitted);
   EXPECT_EQ(a.photons.ledger.absorbed_surface, b.photons.ledger.absorbed_surface);
 }

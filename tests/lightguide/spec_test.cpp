@@ -44,9 +44,9 @@ TEST(spec, valid_spec_builds_scene_and_resolves_defaults) {
   EXPECT_EQ(d.scn->objects().size(), 2u);
   EXPECT_EQ(d.scn->media().size(), 1u);
   EXPECT_EQ(d.scn->detectors().size(), 1u);
-  // SPPM (the default) spreads the photons over 32 passes, rounding up.
-  EXPECT_EQ(d.solver.sppm.passes, 32);
-  EXPECT_EQ(d.solver.sppm.photons_per_pass, 32u);
+  // auto (the default) spreads the photons over 32 passes, rounding up.
+  EXPECT_EQ(d.solver.passes, 32);
+  EXPECT_EQ(d.solver.photons_per_pass, 32u);
   EXPECT_EQ(d.solver.photons, 1024u);
   EXPECT_EQ(d.solver.seed, 3u);
   EXPECT_EQ(d.solver.max_bounces, 10000);
@@ -243,7 +243,7 @@ TEST(spec, resolved_spec_loads_again_to_the_same_settings) {
   const design d = load_design_from_text(valid_spec, "spec.json", ".");
   const design again = load_design_from_text(d.resolved.dump(), "resolved.json", ".");
   EXPECT_EQ(again.solver.photons, d.solver.photons);
-  EXPECT_EQ(again.solver.sppm.photons_per_pass, d.solver.sppm.photons_per_pass);
+  EXPECT_EQ(again.solver.photons_per_pass, d.solver.photons_per_pass);
   EXPECT_EQ(again.resolved, d.resolved);
   json j = d.resolved;
   j["solver"]["photons"] = 5000;  // disagrees with passes x photons_per_pass

@@ -1,0 +1,104 @@
+// Method "path": eye path tracing with next-event estimation (core/path_sampler.h) for every
+// camera pixel, meter and detector cell. Pass p belongs to replicate r = p mod R and draws
+// samples (p div R) * samples_per_pass + j of replicate r's stratified sequence of the point,
+// so the replicate means are independent and give honest errors (core/replicate_stats.h).
+#include <pmmintrin.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <xmmintrin.h>
+
+#include "core/checkpoint.h"
+#include "core/integrators/pass_loop.h"
+#include "core/integrators/point_layout.h"
+#include "core/path_sampler.h"
+#include "core/replicate_stats.h"
+
+namespace lg {
+namespace {
+
+class path_integrator final : public integrator {
+ public:
+  path_integrator(const scene& s, const solver_settings& st)
+      : s_(s), st_(st), layout_(s), ps_(s, st.max_depth),
+        stats_(layout_.points(), st.replicates), segments_(layout_.points(), 0) {}
+
+  void restore(const std::string& state) override {
+    byte_reader r(state);
+    first_pass_ = int(r.u64());
+    stats_.restore(r.f64s());
+    segments_ = r.u64s();
+    if (segments_.size() != layout_.points() || !r.at_end())
+      throw checkpoint_error("checkpoint does not fit this scene");
+  }
+
+  solver_output run(const run_control& c) override {
+    const auto start = std::chrono::steady_clock::now();
+    const int threads = st_.threads > 0 ? st_.threads : tbb::info::default_concurrency();
+    tbb::task_arena arena(threads);
+    std::vector<double> pass(layout_.points(), 0.0);
+    const int R = st_.replicates;
+    const auto step = [&](int p) {
+      const int r = p % R;
+      const uint64_t seed = hash_combine(st_.seed, uint64_t(r));
+      const uint64_t base = uint64_t(p / R) * uint64_t(st_.samples_per_pass);
+      arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, layout_.points(), 64), [&](const auto& range) {
+          _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+          _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+          for (size_t k = range.begin(); k != range.end(); ++k) {
+            double v = 0.0;
+            for (int j = 0; j < st_.samples_per_pass; ++j) {
+              sample_stream u(seed, k, base + uint64_t(j));
+              const point_ref ref = layout_.locate(k);
+              v += ref.camera ? ps_.camera_sample(ref.index, ref.local, u, segments_[k])
+                              : ps_.detector_sample(ref.index, ref.local, u, segments_[k]);
+            }
+            pass[k] = v / st_.samples_per_pass;
+          }
+        });
+      });
+      for (size_t k = 0; k < layout_.points(); ++k) stats_.add(k, r, pass[k]);
+      stats_.finish_pass(r);
+    };
+    const auto snapshot = [&](int passes_done) {
+      byte_writer w;
+      w.u64(uint64_t(passes_done));
+      w.f64s(stats_.state());
+      w.u64s(segments_);
+      return w.bytes();
+    };
+    const pass_loop_result loop =
+        run_pass_loop(first_pass_, st_.passes, R, st_, c, step,
+                      [&] { return layout_.worst_relative_error(stats_, st_.confidence); }, snapshot);
+    solver_output out;
+    out.method = solver_method::path;
+    out.passes_done = loop.passes_done;
+    out.complete = loop.complete;
+    out.stopped_by = loop.stopped_by;
+    layout_.summarize(stats_, st_.confidence, "path", out);
+    for (uint64_t n : segments_) out.eye_segments += n;
+    out.photons = empty_trace_result(s_, st_.batches);
+    out.photons.complete = out.complete;
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.photons.seconds = out.seconds;
+    return out;
+  }
+
+ private:
+  const scene& s_;
+  const solver_settings st_;
+  point_layout layout_;
+  path_sampler ps_;
+  replicate_stats stats_;
+  std::vector<uint64_t> segments_;
+  int first_pass_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<integrator> make_path_integrator(const scene& s, const solver_settings& st) {
+  return std::make_unique<path_integrator>(s, st);
+}
+
+}  // namespace lg

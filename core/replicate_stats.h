@@ -1,0 +1,102 @@
+// Estimates with honest error bars, from R independent replicates.
+//
+// Stratified eye samples (core/sampler.h) are not independent from pass to pass, so the spread
+// of per-pass values overstates their error (4x on the rod of DESIGN.md at 256 samples). Passes
+// are therefore grouped into R replicates (pass p belongs to replicate p mod R, and replicate r
+// draws its own stratified sequence): the replicate means are independent, and their spread
+// gives the error of the mean, for stratified samples and photon passes alike. Any linear
+// combination of quantities (an image mean, a detector flux) is summarised from the same
+// replicate means, which keeps the correlations between pixels that share photons.
+//
+// Density estimation adds a bias. Every pass also records its estimated bias b (see
+// core/kernel_estimate.h); the summary reports
+//   value   the mean of the replicate means
+//   stderr  their standard error (noise only)
+//   bias    the mean bias estimate
+//   error   a bound on |value - truth| at the stated confidence:
+//           |bias| + t(R-1, confidence) * standard error of (value - bias)
+// (Hachisuka, Jarosz & Jensen 2010): the interval around the bias-corrected value holds the
+// truth with that confidence, so the bound covers the uncorrected value's error too.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace lg {
+
+struct estimate_summary {
+  double value = 0.0;
+  double stderr_ = 0.0;  // noise
+  double bias = 0.0;     // estimated bias (0 for unbiased estimators)
+  double error = 0.0;    // bound on the absolute error at the confidence asked for
+  int replicates = 0;    // replicates that hold data (dof + 1)
+};
+
+// Student-t quantile: P(T_dof <= t) = p (dof >= 1).
+double student_t_quantile(double p, int dof);
+// Standard normal quantile.
+double normal_quantile(double p);
+
+// Summary from per-replicate means of a value and of its bias estimate.
+estimate_summary summarize_replicates(const std::vector<double>& value_means,
+                                      const std::vector<double>& bias_means, double confidence);
+// An unbiased estimate with a standard error from `dof` degrees of freedom.
+estimate_summary unbiased_summary(double value, double stderr_, int dof, double confidence);
+
+class replicate_stats {
+ public:
+  replicate_stats() = default;
+  replicate_stats(size_t quantities, int replicates);
+
+  int replicates() const { return replicates_; }
+  size_t quantities() const { return quantities_; }
+  // One pass of replicate r: value v and bias estimate b of quantity q.
+  void add(size_t q, int r, double v, double b = 0.0) {
+    sums_[(q * size_t(replicates_) + size_t(r)) * 2] += v;
+    sums_[(q * size_t(replicates_) + size_t(r)) * 2 + 1] += b;
+  }
+  // Called once per pass, after its quantities were added.
+  void finish_pass(int r) { ++passes_[size_t(r)]; }
+  int passes(int r) const { return int(passes_[size_t(r)]); }
+  int total_passes() const;
+
+  // Replicate means of quantity q (value, bias); replicates without passes are skipped.
+  void replicate_means(size_t q, std::vector<double>& v, std::vector<double>& b) const;
+  estimate_summary summary(size_t q, double confidence) const;
+  // Mean of quantity q over all passes, and its per-pass variance as the replicates show it
+  // (mean passes per replicate x variance of the replicate means): for i.i.d. passes the
+  // ordinary per-pass variance, for stratified ones the smaller effective one. NaN with fewer
+  // than two replicates holding data.
+  double mean(size_t q) const;
+  double effective_variance(size_t q) const;
+  // The summary of sum_q weight(q) * quantity q over q in [first, last).
+  template <class weight_fn>
+  estimate_summary combination(size_t first, size_t last, weight_fn&& weight,
+                               double confidence) const {
+    std::vector<double> v, b;
+    for (int r = 0; r < replicates_; ++r) {
+      if (passes_[size_t(r)] == 0) continue;
+      double sv = 0.0, sb = 0.0;
+      for (size_t q = first; q < last; ++q) {
+        const double w = weight(q);
+        sv += w * sums_[(q * size_t(replicates_) + size_t(r)) * 2];
+        sb += w * sums_[(q * size_t(replicates_) + size_t(r)) * 2 + 1];
+      }
+      v.push_back(sv / passes_[size_t(r)]);
+      b.push_back(sb / passes_[size_t(r)]);
+    }
+    return summarize_replicates(v, b, confidence);
+  }
+
+  // Flat state for checkpoints: the pass counts, then the sums.
+  std::vector<double> state() const;
+  void restore(const std::vector<double>& s);  // throws std::invalid_argument if it does not fit
+
+ private:
+  size_t quantities_ = 0;
+  int replicates_ = 1;
+  std::vector<double> sums_;    // [q][r][value, bias]
+  std::vector<double> passes_;  // per replicate
+};
+
+}  // namespace lg
