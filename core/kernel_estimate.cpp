@@ -38,35 +38,44 @@ void kernel_state::load(const double* i) {
 
 namespace {
 
-// A coefficient as large as it may be: sqrt(rho^2 + var). An undetected bias is taken to be
-// of the size the data cannot exclude, so kernels grow only as fast as the photons show them
-// flat (and the bias of an edge the kernel is about to cross does not surprise the estimate).
-double pessimistic(double a, double b, double v) {
+// A coefficient from its estimate and noise: the square estimated without its noise bias
+// (rho^2 - var, at least 0, as Lepski-type bandwidth selection keeps growing a kernel while
+// its bias is insignificant) plus a sixteenth of the noise, so an undetectable bias still
+// counts a little and kernels grow steadily rather than jump.
+double significant(double a, double b, double v) {
   if (!(b > 0.0)) return 0.0;
   const double rho = a / b, var = v / (b * b);
-  return std::sqrt(rho * rho + var);
+  return std::sqrt(std::max(0.0, rho * rho - var) + var / 16.0);
 }
 
-// argmin over x in [lo, hi] of (A x + C)^2 + K / x (A, C, K >= 0); the derivative is increasing.
+// argmin over x in [lo, hi] of (A x + C)^2 + K / x (A, C, K >= 0): the root of the increasing
+// h(x) = 2 A^2 x^3 + 2 A C x^2 - K, by Newton steps from above (h is convex for x > 0, so they
+// descend monotonically onto the root).
 double minimise_1d(double A, double C, double K, double lo, double hi) {
-  const auto g = [&](double x) { return 2.0 * A * (A * x + C) - K / (x * x); };
   if (hi <= lo) return hi;
-  if (g(hi) <= 0.0) return hi;
-  if (g(lo) >= 0.0) return lo;
-  double a = std::log(lo), b = std::log(hi);
-  for (int i = 0; i < 60; ++i) {
-    const double m = 0.5 * (a + b);
-    (g(std::exp(m)) < 0.0 ? a : b) = m;
+  const auto h = [&](double x) { return 2.0 * A * A * x * x * x + 2.0 * A * C * x * x - K; };
+  if (h(hi) <= 0.0) return hi;
+  if (h(lo) >= 0.0) return lo;
+  double x = hi;
+  for (int i = 0; i < 40; ++i) {
+    const double d = 6.0 * A * A * x * x + 4.0 * A * C * x;
+    const double next = x - h(x) / d;
+    if (!(next < x) || next <= lo) break;
+    if (x - next < 1e-9 * x) {
+      x = next;
+      break;
+    }
+    x = next;
   }
-  return std::exp(0.5 * (a + b));
+  return std::max(x, lo);
 }
 
 }  // namespace
 
 kernel_bias_model bias_model(const kernel_state& k, bool cone) {
   kernel_bias_model m;
-  m.rho_s = pessimistic(k.as, k.bs, k.vs);
-  if (cone) m.rho_a = pessimistic(k.aa, k.ba, k.va);
+  m.rho_s = significant(k.as, k.bs, k.vs);
+  if (cone) m.rho_a = significant(k.aa, k.ba, k.va);
   m.density = k.measure > 0.0 ? k.counts / k.measure : 0.0;
   return m;
 }
@@ -95,7 +104,10 @@ void adapt_kernel(kernel_state& k, const kernel_tally& t, bool cone, int pass_co
 
   const double P = double(pass_count) + 1.0;
   const double env = std::pow(P, -1.0 / 6.0);
-  const double x_hi = std::max(lim.r2_min, std::min(2.0 * k.r2, lim.r2_max * env));
+  // A disc that already covers most of its patch (the next larger one adds under 80 % of the
+  // unclipped factor 2) gains few photons by growing, but costs lookups: it stops growing.
+  const double grow = m21 < 1.6 ? 1.0 : 2.0;
+  const double x_hi = std::max(lim.r2_min, std::min(grow * k.r2, lim.r2_max * env));
   const double x_lo = std::min(x_hi, std::max(lim.r2_min, 0.5 * k.r2));
   const kernel_bias_model m = bias_model(k, cone);
   if (!cone) {
@@ -112,7 +124,7 @@ void adapt_kernel(kernel_state& k, const kernel_tally& t, bool cone, int pass_co
   // Alternating exact minimisation of (A x + B y)^2 + K / (x y) over the box.
   const double K = 1.0 / (P * m.density);
   double x = std::clamp(k.r2, x_lo, x_hi), y = std::clamp(k.s, y_lo, y_hi);
-  for (int it = 0; it < 6; ++it) {
+  for (int it = 0; it < 4; ++it) {
     x = minimise_1d(m.rho_s, m.rho_a * y, K / y, x_lo, x_hi);
     y = minimise_1d(m.rho_a, m.rho_s * x, K / x, y_lo, y_hi);
   }

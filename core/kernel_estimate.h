@@ -12,9 +12,9 @@
 //   bias ~ [L(2r^2, s) - L(r^2, s)] + [L(r^2, 2s) - L(r^2, s)].
 //
 // Adaptive bandwidths: from the counts of every pass so far, a weighted least-squares fit of
-// the relative bias coefficients rho_s (per mm^2) and rho_a (per unit sin^2), taken as large as
-// their noise allows (rho^2 + var), and the photon density D (photons per pass per mm^2 per
-// unit s).
+// the relative bias coefficients rho_s (per mm^2) and rho_a (per unit sin^2) (their squares
+// without the noise, plus a sixteenth of it), and the photon density D (photons per pass per
+// mm^2 per unit s).
 // For the P-pass average, relative MSE = (|rho_s| r^2 + |rho_a| s)^2 + 1 / (P D r^2 s); the
 // minimiser balances the two bias terms and grows or shrinks each bandwidth on its own, so a
 // radiance that is smooth in space but sharp in angle (a small emitter seen via mirrors) gets a
@@ -83,7 +83,7 @@ struct kernel_bias_model {
   double rho_s = 0.0, rho_a = 0.0;  // per mm^2, per unit s
   double density = 0.0;             // photons per pass per (mm^2 x unit s), or per mm^2
 };
-kernel_bias_model bias_model(const kernel_state& k, bool cone);  // pessimistic coefficients
+kernel_bias_model bias_model(const kernel_state& k, bool cone);
 
 // After a pass with tally t (unweighted photon counts): update the fit and choose the next
 // bandwidths. `cone`: 4-D kernel (else only r2 changes). pass_count: passes done so far.

@@ -128,23 +128,21 @@ estimate_summary unbiased_summary(double value, double stderr_, int dof, double 
   return s;
 }
 
-replicate_stats::replicate_stats(size_t quantities, int replicates)
-    : quantities_(quantities), replicates_(replicates),
-      sums_(quantities * size_t(replicates) * 2, 0.0), passes_(size_t(replicates), 0.0) {
+replicate_stats::replicate_stats(size_t quantities, int replicates, std::vector<size_t> group_starts)
+    : quantities_(quantities), replicates_(replicates), group_starts_(std::move(group_starts)),
+      sums_(quantities * size_t(replicates) * 2, 0.0),
+      passes_(group_starts_.size() * size_t(replicates), 0.0), weight_(group_starts_.size(), 1.0) {
   if (replicates < 1) throw std::invalid_argument("replicate_stats: at least one replicate");
-}
-
-int replicate_stats::total_passes() const {
-  double n = 0.0;
-  for (double p : passes_) n += p;
-  return int(n);
+  if (group_starts_.empty() || group_starts_[0] != 0)
+    throw std::invalid_argument("replicate_stats: groups must start at quantity 0");
 }
 
 void replicate_stats::replicate_means(size_t q, std::vector<double>& v, std::vector<double>& b) const {
   v.clear();
   b.clear();
+  const double* passes = &passes_[group_of(q) * size_t(replicates_)];
   for (int r = 0; r < replicates_; ++r) {
-    const double n = passes_[size_t(r)];
+    const double n = passes[r];
     if (n == 0.0) continue;
     v.push_back(sums_[(q * size_t(replicates_) + size_t(r)) * 2] / n);
     b.push_back(sums_[(q * size_t(replicates_) + size_t(r)) * 2 + 1] / n);
@@ -159,9 +157,10 @@ estimate_summary replicate_stats::summary(size_t q, double confidence) const {
 
 double replicate_stats::mean(size_t q) const {
   double sum = 0.0, n = 0.0;
+  const double* passes = &passes_[group_of(q) * size_t(replicates_)];
   for (int r = 0; r < replicates_; ++r) {
     sum += sums_[(q * size_t(replicates_) + size_t(r)) * 2];
-    n += passes_[size_t(r)];
+    n += passes[r];
   }
   return n > 0.0 ? sum / n : 0.0;
 }
@@ -175,7 +174,8 @@ double replicate_stats::effective_variance(size_t q) const {
   m /= double(v.size());
   double ss = 0.0;
   for (double x : v) ss += (x - m) * (x - m);
-  for (double p : passes_) n += p;
+  const double* passes = &passes_[group_of(q) * size_t(replicates_)];
+  for (int r = 0; r < replicates_; ++r) n += passes[r];
   return (n / double(v.size())) * ss / double(v.size() - 1);
 }
 

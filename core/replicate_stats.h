@@ -46,19 +46,26 @@ estimate_summary unbiased_summary(double value, double stderr_, int dof, double 
 class replicate_stats {
  public:
   replicate_stats() = default;
-  replicate_stats(size_t quantities, int replicates);
+  // Quantities [group_starts[g], group_starts[g + 1]) form group g, whose passes may carry
+  // their own weights (detector cells and camera pixels of one pass hold different numbers
+  // of samples).
+  replicate_stats(size_t quantities, int replicates, std::vector<size_t> group_starts = {0});
 
   int replicates() const { return replicates_; }
   size_t quantities() const { return quantities_; }
+  // The weight of the coming pass in its replicate's mean for group g (default 1): a pass
+  // that holds E samples per point counts E times. Fixed before the pass, never from its data.
+  void set_pass_weight(size_t g, double w) { weight_[g] = w; }
   // One pass of replicate r: value v and bias estimate b of quantity q.
   void add(size_t q, int r, double v, double b = 0.0) {
-    sums_[(q * size_t(replicates_) + size_t(r)) * 2] += v;
-    sums_[(q * size_t(replicates_) + size_t(r)) * 2 + 1] += b;
+    const double w = weight_[group_of(q)];
+    sums_[(q * size_t(replicates_) + size_t(r)) * 2] += w * v;
+    sums_[(q * size_t(replicates_) + size_t(r)) * 2 + 1] += w * b;
   }
   // Called once per pass, after its quantities were added.
-  void finish_pass(int r) { ++passes_[size_t(r)]; }
-  int passes(int r) const { return int(passes_[size_t(r)]); }
-  int total_passes() const;
+  void finish_pass(int r) {
+    for (size_t g = 0; g < weight_.size(); ++g) passes_[g * size_t(replicates_) + size_t(r)] += weight_[g];
+  }
 
   // Replicate means of quantity q (value, bias); replicates without passes are skipped.
   void replicate_means(size_t q, std::vector<double>& v, std::vector<double>& b) const;
@@ -70,20 +77,22 @@ class replicate_stats {
   double mean(size_t q) const;
   double effective_variance(size_t q) const;
   // The summary of sum_q weight(q) * quantity q over q in [first, last).
+  // All of [first, last) must lie in one group.
   template <class weight_fn>
   estimate_summary combination(size_t first, size_t last, weight_fn&& weight,
                                double confidence) const {
     std::vector<double> v, b;
+    const double* passes = &passes_[group_of(first) * size_t(replicates_)];
     for (int r = 0; r < replicates_; ++r) {
-      if (passes_[size_t(r)] == 0) continue;
+      if (passes[r] == 0) continue;
       double sv = 0.0, sb = 0.0;
       for (size_t q = first; q < last; ++q) {
         const double w = weight(q);
         sv += w * sums_[(q * size_t(replicates_) + size_t(r)) * 2];
         sb += w * sums_[(q * size_t(replicates_) + size_t(r)) * 2 + 1];
       }
-      v.push_back(sv / passes_[size_t(r)]);
-      b.push_back(sb / passes_[size_t(r)]);
+      v.push_back(sv / passes[r]);
+      b.push_back(sb / passes[r]);
     }
     return summarize_replicates(v, b, confidence);
   }
@@ -93,10 +102,18 @@ class replicate_stats {
   void restore(const std::vector<double>& s);  // throws std::invalid_argument if it does not fit
 
  private:
+  size_t group_of(size_t q) const {
+    size_t g = 0;
+    while (g + 1 < group_starts_.size() && q >= group_starts_[g + 1]) ++g;
+    return g;
+  }
+
   size_t quantities_ = 0;
   int replicates_ = 1;
+  std::vector<size_t> group_starts_{0};
   std::vector<double> sums_;    // [q][r][value, bias]
-  std::vector<double> passes_;  // per replicate
+  std::vector<double> passes_;  // [group][replicate]: the weights of its passes
+  std::vector<double> weight_{1.0};  // per group, for the coming pass
 };
 
 }  // namespace lg

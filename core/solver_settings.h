@@ -19,7 +19,8 @@ struct solver_settings {
 
   // Work. passes = 0 means open-ended: passes go on until target_error or time_limit_s.
   int passes = 32;                 // sppm, auto, path
-  uint64_t photons_per_pass = 0;   // sppm, auto; 0 = chosen by the program
+  uint64_t photons_per_pass = 0;   // sppm, auto; 0 = chosen by the program (auto: adapted
+                                   // every pass to what the estimates need)
   uint64_t photons = 1'000'000;    // forward: photons in all; sppm/auto: passes x per pass
   double time_limit_s = 0.0;       // 0 = none; checked after every pass or round
   double target_error = 0.0;       // 0 = none; relative error bound of every mean to reach

@@ -41,26 +41,15 @@ void visible_point_grid::build(const std::vector<vec3>& positions, const std::ve
       for (int64_t y = lo.y; y <= hi.y; ++y)
         for (int64_t x = lo.x; x <= hi.x; ++x) pairs.push_back({bucket({x, y, z}), uint32_t(i)});
   }
-  // Counting sort by bucket, keeping point order inside a bucket (deterministic).
+  // Sorted by bucket, then point (deterministic); a point can land twice in one bucket
+  // through hash collisions of its cells: drop the repeats.
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   offsets_.assign(buckets + 1, 0);
   for (const auto& p : pairs) ++offsets_[p.first + 1];
   for (uint64_t b = 0; b < buckets; ++b) offsets_[b + 1] += offsets_[b];
   entries_.resize(pairs.size());
-  std::vector<uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
-  for (const auto& p : pairs) entries_[fill[p.first]++] = p.second;
-  // A point can land twice in one bucket through hash collisions of its cells: drop repeats.
-  std::vector<uint32_t> compact;
-  compact.reserve(entries_.size());
-  std::vector<uint32_t> new_offsets(buckets + 1, 0);
-  for (uint64_t b = 0; b < buckets; ++b) {
-    const size_t start = compact.size();
-    for (uint32_t k = offsets_[b]; k < offsets_[b + 1]; ++k)
-      if (std::find(compact.begin() + start, compact.end(), entries_[k]) == compact.end())
-        compact.push_back(entries_[k]);
-    new_offsets[b + 1] = uint32_t(compact.size());
-  }
-  entries_ = std::move(compact);
-  offsets_ = std::move(new_offsets);
+  for (size_t i = 0; i < pairs.size(); ++i) entries_[i] = pairs[i].second;
 }
 
 }  // namespace lg

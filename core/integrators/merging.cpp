@@ -62,6 +62,7 @@ void set_ftz() {
 struct slot_record {
   eye_record eye;
   double x = 0.0, y = 0.0;  // detector visible points: local position (mm)
+  double extra = 0.0;       // auto cameras: sum of the pass's further path-traced samples
 };
 
 class merging_integrator final : public integrator {
@@ -71,7 +72,10 @@ class merging_integrator final : public integrator {
         ps_(s, st.max_depth) {
     const double area = std::max(s.object_area_mm2(), 1e-6);
     diag_ = std::max(s.bounds().diagonal().norm(), 1e-3);
-    photons_ = st.pass_photons(layout_.points());
+    adapt_photons_ = auto_ && st.photons_per_pass == 0;
+    // Adapted pass sizes start small: the first rounds tell what the estimates need.
+    photons_ = adapt_photons_ ? std::max<uint64_t>(16'384, 4 * layout_.points()) : st.pass_photons(layout_.points());
+    pass_photons_ = photons_;
     // sppm detectors: s x s jittered visible points per cell, so that kernels of radius ~r0
     // cover most of the cell, never larger than half a sub-cell (larger ones blur the table).
     r0_ = st.initial_radius_mm > 0.0
@@ -108,9 +112,12 @@ class merging_integrator final : public integrator {
     for (const auto& c : s.cameras()) camera_media_.push_back(s.media_at(c.position));
 
     const size_t pixels = slots_ - detector_slots_;
-    stats_ = replicate_stats(layout_.points(), st.replicates);
+    // Two groups: detector cells, camera pixels (their passes carry different weights).
+    stats_ = replicate_stats(layout_.points(), st.replicates, {0, layout_.detector_points()});
     technique_ = replicate_stats(2 * pixels, st.replicates);
     odds_.assign(pixels, -1.0);
+    eye_index_.assign(size_t(st.replicates), 0.0);
+    merge_share_.assign(pixels, 1.0);
     hits_.assign(2 * pixels, 0.0);
     init_kernel_.assign(2 * pixels, 0.0);
     const size_t cells = layout_.detector_points();
@@ -136,7 +143,7 @@ class merging_integrator final : public integrator {
     eye_.init_radius_mm = st.initial_radius_mm > 0.0 ? st.initial_radius_mm : classic ? r0_ : 0.0;
     eye_.init_cone_deg = st.initial_cone_deg > 0.0 ? st.initial_cone_deg : classic ? 20.0 : 0.0;
     eye_.r_floor_mm = 1e-6 * diag_;
-    eye_.r_max_mm = 0.05 * diag_;
+    eye_.r_max_mm = 0.1 * diag_;
     eye_.s_max = 0.25;  // 30 degrees
     camera_limits_.r2_min = eye_.r_floor_mm * eye_.r_floor_mm;
     camera_limits_.r2_max = std::max(eye_.r_max_mm, eye_.init_radius_mm) *
@@ -163,12 +170,18 @@ class merging_integrator final : public integrator {
     } catch (const std::invalid_argument& e) {
       throw checkpoint_error(std::string("checkpoint does not fit: ") + e.what());
     }
-    for (std::vector<double>* v : {&odds_, &hits_, &init_kernel_, &cell_weight_, &path_on_}) {
+    for (std::vector<double>* v : {&odds_, &hits_, &init_kernel_, &cell_weight_, &path_on_,
+                                   &merge_share_}) {
       std::vector<double> x = r.f64s();
       if (x.size() != v->size()) throw checkpoint_error("checkpoint does not fit this scene");
       *v = std::move(x);
     }
     eye_segments_ = r.u64();
+    pass_photons_ = r.u64();
+    eye_samples_ = int(r.u64());
+    eye_index_ = r.f64s();
+    if (eye_samples_ < 1 || eye_index_.size() != size_t(st_.replicates))
+      throw checkpoint_error("checkpoint does not fit this solver");
     const trace_result t = read_tallies(r, empty_trace_result(s_, st_.batches));
     base_.ledger = t.ledger;
     base_.detectors = t.detectors;
@@ -198,14 +211,36 @@ class merging_integrator final : public integrator {
 
     const auto step = [&](int p) {
       const int r = p % R;
-      const uint64_t seed = hash_combine(st_.seed, uint64_t(r)), index = uint64_t(p / R);
+      eye_.photon_count = double(pass_photons_);
+      const uint64_t photon_segments_before = photon_segments(local);
+      uint64_t eye_before = 0;
+      for (uint64_t n : slot_segments) eye_before += n;
+      const uint64_t seed = hash_combine(st_.seed, uint64_t(r));
+      // Replicate r's stratified sequences continue where its last pass stopped.
+      const uint64_t index = uint64_t(eye_index_[size_t(r)]);
+      eye_index_[size_t(r)] += double(eye_samples_);
+      // Pass weights: camera pixels by their eye samples; detector cells by the photons when
+      // their histogram carries most of the weight.
+      stats_.set_pass_weight(1, double(eye_samples_));
+      stats_.set_pass_weight(0, histogram_weighted() ? double(pass_photons_) / double(photons_) : 1.0);
       arena.execute([&] {
         // 1. Eye paths.
         tbb::parallel_for(tbb::blocked_range<size_t>(0, slots_, 64), [&](const auto& range) {
           set_ftz();
           for (size_t k = range.begin(); k != range.end(); ++k) {
-            rec[k] = eye_slot(k, seed, index);
+            rec[k] = eye_slot(k, seed, index, eye_);
             slot_segments[k] += rec[k].eye.segments;
+            // auto, pixels whose light the eye paths find: more path-traced samples per pass.
+            if (k >= detector_slots_ && eye_samples_ > 1) {
+              const size_t q = layout_.detector_points() + (k - detector_slots_);
+              const point_ref ref = layout_.locate(q);
+              double sum = 0.0;
+              for (int j = 1; j < eye_samples_; ++j) {
+                sample_stream u(seed, q, index + uint64_t(j));
+                sum += ps_.camera_sample(ref.index, ref.local, u, slot_segments[k]);
+              }
+              rec[k].extra = sum;
+            }
             const visible_point& vp = rec[k].eye.vp;
             positions[k] = vp.p;
             radii[k] = vp.kind == vp_kind::none ? 0.0 : std::sqrt(2.0 * vp.r2);
@@ -226,7 +261,7 @@ class merging_integrator final : public integrator {
         grid.build(positions, radii);
 
         // 2. Photons.
-        const uint64_t chunk = 1024, n = photons_;
+        const uint64_t chunk = 1024, n = pass_photons_;
         const uint64_t chunks = (n + chunk - 1) / chunk;
         tbb::parallel_for(tbb::blocked_range<uint64_t>(0, chunks, 1), [&](const auto& range) {
           set_ftz();
@@ -257,6 +292,12 @@ class merging_integrator final : public integrator {
         cell_path_.finish_pass(r);
         update_weights(p + 1);
       }
+      if (adapt_photons_) {
+        uint64_t eye_after = 0;
+        for (uint64_t n : slot_segments) eye_after += n;
+        adapt_photon_count(p + 1, double(photon_segments(local) - photon_segments_before),
+                           double(eye_after - eye_before));
+      }
     };
     const auto snapshot = [&](int passes_done) { return state(passes_done, local); };
     const pass_loop_result loop =
@@ -280,7 +321,8 @@ class merging_integrator final : public integrator {
     kernel_summary(out);
     out.photons = photons_so_far(local);
     out.photons.photon_flux_lm = s_.total_flux_lm() / double(std::max<uint64_t>(1, out.photons.ledger.emitted));
-    out.photons.photons_requested = st_.passes > 0 ? uint64_t(st_.passes) * photons_ : out.photons.ledger.emitted;
+    out.photons.photons_requested = st_.passes > 0 && !adapt_photons_ ? uint64_t(st_.passes) * photons_
+                                                                      : out.photons.ledger.emitted;
     out.photons.complete = out.complete;
     out.eye_segments = eye_segments_;
     for (uint64_t n : slot_segments) out.eye_segments += n;
@@ -300,7 +342,7 @@ class merging_integrator final : public integrator {
 
   // --- Eye phase -------------------------------------------------------------------------
 
-  slot_record eye_slot(size_t k, uint64_t seed, uint64_t index) const {
+  slot_record eye_slot(size_t k, uint64_t seed, uint64_t index, const eye_tracer_settings& eye) const {
     slot_record sr;
     if (k < detector_slots_) {
       size_t d = 0;
@@ -333,7 +375,7 @@ class merging_integrator final : public integrator {
     const bool meter = cam.kind == camera_kind::meter;
     const double x = meter ? jx : ref.local % cam.width + jx;
     const double y = meter ? jy : ref.local / cam.width + jy;
-    sr.eye = trace_camera_sample(s_, eye_, ref.index, camera_media_[ref.index], x, y, lu, lv,
+    sr.eye = trace_camera_sample(s_, eye, ref.index, camera_media_[ref.index], x, y, lu, lv,
                                  kernels_[k], odds_[k - detector_slots_], u);
     return sr;
   }
@@ -401,7 +443,7 @@ class merging_integrator final : public integrator {
                     const std::vector<std::atomic<uint64_t>>& counters,
                     const std::vector<std::atomic<uint64_t>>& cell_counts,
                     const std::vector<double>& cell_path) {
-    const double photon_flux = s_.total_flux_lm() / double(photons_);
+    const double photon_flux = s_.total_flux_lm() / double(pass_photons_);
     if (q < layout_.detector_points()) {
       const point_ref ref = layout_.locate(q);
       const auto& det = s_.detectors()[ref.index];
@@ -438,7 +480,7 @@ class merging_integrator final : public integrator {
         const double n0 = detector_norm(ref.index, rec[k].x, rec[k].y, 0.5 * vp.r2);
         const double areas[kernel_levels] = {n0, n1, n2};
         t.set_measures(areas, false);
-        t.clip = n1 / (1e-6 * pi * vp.r2);
+        t.clip = n1 / (1e-6 * pi * vp.r2) * double(pass_photons_) / double(photons_);
         kernel_limits lim;
         lim.r2_min = 1e-12;
         lim.r2_max = detector_r2_max_[ref.index];
@@ -452,7 +494,7 @@ class merging_integrator final : public integrator {
     const size_t k = detector_slots_ + pix;
     const eye_record& e = rec[k].eye;
     const visible_point& vp = e.vp;
-    double v = e.direct + e.suffix_w, b = 0.0, f_merge = 0.0;
+    double v = e.direct + e.suffix_w, b = 0.0, f_merge = 0.0, merged = 0.0;
     if (vp.kind == vp_kind::cone || vp.kind == vp_kind::diffuse) {
       const bool cone = vp.kind == vp_kind::cone;
       const size_t off = counter_offset_[k];
@@ -464,19 +506,19 @@ class merging_integrator final : public integrator {
       tu.accumulate_bins(ub);
       tw.set_measures(vp.area_mm2, cone);
       tu.set_measures(vp.area_mm2, cone);
-      tu.clip = vp.area_mm2[1] / (pi * vp.r2);
+      // Kernel measure on the surface x photons, relative to the first pass's photon count.
+      tu.clip = vp.area_mm2[1] / (pi * vp.r2) * double(pass_photons_) / double(photons_);
       const double scale = vp.norm_m2 > 0.0 ? vp.weight * photon_flux / vp.norm_m2 : 0.0;
       const int top = kernel_levels - 1;
       const auto L = [&](int J, int K) { return tw.m[J][K] > 0.0 ? scale * tw.c[J][K] / tw.m[J][K] : 0.0; };
       if (cone) {
-        const double L11 = L(1, 1);
-        v += L11;
-        b = (L(2, 1) - L11) + (L(1, 2) - L11);
+        merged = L(1, 1);
+        b = (L(2, 1) - merged) + (L(1, 2) - merged);
       } else {
-        const double L1 = L(1, top);
-        v += L1;
-        b = L(2, top) - L1;
+        merged = L(1, top);
+        b = L(2, top) - merged;
       }
+      v += merged;
       f_merge = scale * double(counters[off + 18].load()) / fixed_one;
       kernel_state& ks = kernels_[k];
       if (ks.initialized == 0.0) {
@@ -488,12 +530,18 @@ class merging_integrator final : public integrator {
       if (cone) ks.s = vp.s;
       adapt(ks, tu, cone, camera_limits_);
     }
-    stats_.add(q, r, v, b);
+    // The pass's value: the merging sample and the further path-traced ones, equally weighted
+    // (each is an unbiased estimate of the pixel, the first one up to its kernel bias).
+    const double E = double(eye_samples_);
+    stats_.add(q, r, (v + rec[k].extra) / E, b / E);
     if (auto_) {
       technique_.add(2 * pix, r, e.suffix_u);
       technique_.add(2 * pix + 1, r, f_merge);
       hits_[2 * pix] += e.suffix_u > 0.0;
       hits_[2 * pix + 1] += f_merge > 0.0;
+      // What share of this pass's light came from merging photons (for the pass size).
+      const double total = v + rec[k].extra;
+      merge_share_[pix] = total > 0.0 ? std::clamp(merged / total, 0.0, 1.0) : merge_share_[pix];
     }
   }
 
@@ -508,7 +556,8 @@ class merging_integrator final : public integrator {
   // from the passes so far (never from the pass they will be used in).
   void update_weights(int passes_done) {
     const int R = st_.replicates;
-    if (passes_done < R) return;
+    // After complete rounds only: the variances change slowly, and every replicate is full.
+    if (passes_done < R || passes_done % R != 0) return;
     const double n = double(passes_done);
     const size_t pixels = odds_.size();
     for (size_t pix = 0; pix < pixels; ++pix) {
@@ -528,7 +577,9 @@ class merging_integrator final : public integrator {
       const kernel_state& ks = kernels_[detector_slots_ + pix];
       const kernel_bias_model bm = bias_model(ks, true);
       const double bias = (bm.rho_s * ks.r2 + bm.rho_a * ks.s) * m_merge;
-      const double w = v_eye / (v_eye + v_merge + n * bias * bias);
+      // The pass's further path-traced samples make the eye side E times better.
+      const double v_path = v_eye / double(eye_samples_);
+      const double w = v_path / (v_path + v_merge + n * bias * bias);
       if (!std::isfinite(w)) continue;
       const double wc = std::clamp(w, 1e-4, 1.0 - 1e-4);
       odds_[pix] = wc / (1.0 - wc);
@@ -537,7 +588,7 @@ class merging_integrator final : public integrator {
       if (path_on_[d] == 0.0) continue;
       const size_t first = layout_.detector_offset(d), cells = size_t(s_.detectors()[d].cell_count());
       const double lux_per_photon =
-          s_.total_flux_lm() / double(photons_) / (s_.detectors()[d].cell_area_mm2() * 1e-6);
+          s_.total_flux_lm() / double(pass_photons_) / (s_.detectors()[d].cell_area_mm2() * 1e-6);
       double share = 0.0;
       for (size_t q = first; q < first + cells; ++q) {
         // Poisson floor for the histogram: a cell that saw few photons has at least their noise.
@@ -555,6 +606,42 @@ class merging_integrator final : public integrator {
         for (size_t q = first; q < first + cells; ++q) cell_weight_[q] = 1.0;
       }
     }
+  }
+
+  bool histogram_weighted() const {
+    if (!adapt_photons_ || cell_weight_.empty()) return false;
+    double w = 0.0;
+    for (double x : cell_weight_) w += x;
+    return w > 0.5 * double(cell_weight_.size());
+  }
+
+  // auto without a given pass size: photons per pass follow what the estimates need. Photons
+  // matter to a camera pixel in proportion to the share of its light that came from merging,
+  // and to a detector cell by the weight of its histogram; the pass's ray segments spent on
+  // photons are steered towards that share (at most 2x up or down a pass, between 1/256 and 4x
+  // the first pass size). Segment counts, not seconds: the result stays a function of the seed.
+  void adapt_photon_count(int passes_done, double photon_segments, double eye_segments) {
+    if (passes_done < st_.replicates) return;
+    double need = 0.0, n = 0.0;
+    for (double m : merge_share_) need += m, n += 1.0;
+    double camera_need = n > 0.0 ? need / n : 0.0, detector_need = 0.0;
+    for (size_t d = 0; d < s_.detectors().size(); ++d) {
+      const size_t first = layout_.detector_offset(d), cells = size_t(s_.detectors()[d].cell_count());
+      double w = 0.0;
+      for (size_t q = first; q < first + cells; ++q) w += cell_weight_[q];
+      detector_need = std::max(detector_need, w / double(cells));
+    }
+    // Cameras whose light the eye paths find get up to 16 eye samples per pass (the pass's
+    // photons, grid and update are shared by all of them), changed after complete rounds.
+    if (passes_done % st_.replicates == 0 && !s_.cameras().empty())
+      eye_samples_ = std::clamp(int(std::lround(1.0 / std::max(camera_need, 1.0 / 16.0))), 1, 16);
+    const double target = std::clamp(std::max(camera_need, detector_need), 0.02, 0.98);
+    const double total = photon_segments + eye_segments;
+    if (!(total > 0.0) || !(photon_segments > 0.0)) return;
+    const double share = std::clamp(photon_segments / total, 1e-6, 1.0 - 1e-6);
+    const double factor = std::clamp((target / (1.0 - target)) / (share / (1.0 - share)), 0.5, 2.0);
+    const double lo = std::max(1024.0, double(photons_) / 256.0), hi = 4.0 * double(photons_);
+    pass_photons_ = uint64_t(std::clamp(double(pass_photons_) * factor, lo, hi));
   }
 
   // --- Results and state -----------------------------------------------------------------
@@ -589,6 +676,12 @@ class merging_integrator final : public integrator {
     }
   }
 
+  static uint64_t photon_segments(tbb::enumerable_thread_specific<tallies>& local) {
+    uint64_t n = 0;
+    for (const tallies& t : local) n += t.segments;
+    return n;
+  }
+
   trace_result photons_so_far(tbb::enumerable_thread_specific<tallies>& local) const {
     tallies total = base_;
     for (const tallies& t : local) total.merge(t);
@@ -611,11 +704,15 @@ class merging_integrator final : public integrator {
     w.f64s(technique_.state());
     w.f64s(cell_hist_.state());
     w.f64s(cell_path_.state());
-    for (const std::vector<double>* v : {&odds_, &hits_, &init_kernel_, &cell_weight_, &path_on_})
+    for (const std::vector<double>* v : {&odds_, &hits_, &init_kernel_, &cell_weight_, &path_on_,
+                                         &merge_share_})
       w.f64s(*v);
     w.u64(eye_segments_);
+    w.u64(pass_photons_);
+    w.u64(uint64_t(eye_samples_));
+    w.f64s(eye_index_);
     trace_result t = photons_so_far(local);
-    t.photons_requested = st_.passes > 0 ? uint64_t(st_.passes) * photons_ : t.ledger.emitted;
+    t.photons_requested = st_.passes > 0 && !adapt_photons_ ? uint64_t(st_.passes) * photons_ : t.ledger.emitted;
     write_tallies(w, t);
     return w.bytes();
   }
@@ -627,7 +724,12 @@ class merging_integrator final : public integrator {
   path_sampler ps_;
   eye_tracer_settings eye_;
   kernel_limits camera_limits_;
-  uint64_t photons_ = 0;
+  uint64_t photons_ = 0;       // photons of the first pass
+  uint64_t pass_photons_ = 0;  // photons of the coming pass
+  bool adapt_photons_ = false;
+  int eye_samples_ = 1;            // auto: eye samples per camera pixel and pass
+  std::vector<double> eye_index_;  // per replicate: eye samples of its sequences used so far
+  std::vector<double> merge_share_;  // auto, per pixel: share of its last sample from merging
   double diag_ = 1.0, r0_ = 1.0;
   // Eye slots: sppm detector visible points, then camera pixels.
   size_t detector_slots_ = 0, slots_ = 0;

@@ -69,7 +69,7 @@ eye_record trace_camera_sample(const scene& s, const eye_tracer_settings& st, si
       return e;  // emitters are opaque to the eye
     }
     if (!hit) return e;
-    fp.transfer(d, h.t, h.ng);
+    if (!merged) fp.transfer(d, h.t, h.ng);  // the footprint matters up to the merge vertex
     const surface& sf = surfaces[h.surface];
     const double cos_d = d.dot(h.ng);
     if (sf.detector >= 0) {
@@ -101,13 +101,15 @@ eye_record trace_camera_sample(const scene& s, const eye_tracer_settings& st, si
     }
 
     // Specular: carry the footprint along the chosen branch.
-    const double cos_i = std::min(1.0, -cr.it.dir.dot(cr.it.n));
-    if (es.transmitted) {
-      const double eta = cr.it.n1 / cr.it.n2;
-      const double cos_t = safe_sqrt(1.0 - eta * eta * (1.0 - cos_i * cos_i));
-      fp.refract(d, cr.it.n, eta, cos_i, cos_t);
-    } else {
-      fp.reflect(cr.it.n);
+    if (!merged) {
+      const double cos_i = std::min(1.0, -cr.it.dir.dot(cr.it.n));
+      if (es.transmitted) {
+        const double eta = cr.it.n1 / cr.it.n2;
+        const double cos_t = safe_sqrt(1.0 - eta * eta * (1.0 - cos_i * cos_i));
+        fp.refract(d, cr.it.n, eta, cos_i, cos_t);
+      } else {
+        fp.reflect(cr.it.n);
+      }
     }
     if (merged) {
       S *= es.survival;
