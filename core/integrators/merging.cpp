@@ -74,7 +74,7 @@ class merging_integrator final : public integrator {
     diag_ = std::max(s.bounds().diagonal().norm(), 1e-3);
     adapt_photons_ = auto_ && st.photons_per_pass == 0;
     // Adapted pass sizes start small: the first rounds tell what the estimates need.
-    photons_ = adapt_photons_ ? std::max<uint64_t>(16'384, 4 * layout_.points()) : st.pass_photons(layout_.points());
+    photons_ = adapt_photons_ ? std::max<uint64_t>(4096, layout_.points()) : st.pass_photons(layout_.points());
     pass_photons_ = photons_;
     // sppm detectors: s x s jittered visible points per cell, so that kernels of radius ~r0
     // cover most of the cell, never larger than half a sub-cell (larger ones blur the table).
@@ -116,8 +116,9 @@ class merging_integrator final : public integrator {
     stats_ = replicate_stats(layout_.points(), st.replicates, {0, layout_.detector_points()});
     technique_ = replicate_stats(2 * pixels, st.replicates);
     odds_.assign(pixels, -1.0);
+    efficiency_.assign(2, 0.0);
     eye_index_.assign(size_t(st.replicates), 0.0);
-    merge_share_.assign(pixels, 1.0);
+    light_.assign(2 * pixels, 0.0);
     hits_.assign(2 * pixels, 0.0);
     init_kernel_.assign(2 * pixels, 0.0);
     const size_t cells = layout_.detector_points();
@@ -171,7 +172,7 @@ class merging_integrator final : public integrator {
       throw checkpoint_error(std::string("checkpoint does not fit: ") + e.what());
     }
     for (std::vector<double>* v : {&odds_, &hits_, &init_kernel_, &cell_weight_, &path_on_,
-                                   &merge_share_}) {
+                                   &light_, &efficiency_}) {
       std::vector<double> x = r.f64s();
       if (x.size() != v->size()) throw checkpoint_error("checkpoint does not fit this scene");
       *v = std::move(x);
@@ -199,8 +200,8 @@ class merging_integrator final : public integrator {
     tr.mis_max_vertices = st_.max_depth;
     tbb::enumerable_thread_specific<tallies> local([&] { return tr.make_tallies(); });
     std::vector<slot_record> rec(slots_);
-    std::vector<vec3> positions(slots_);
-    std::vector<double> radii(slots_);
+    std::vector<vec3> positions(slots_), axes(slots_);
+    std::vector<double> radii(slots_), sin_outer(slots_);
     std::vector<std::atomic<uint64_t>> counters(counter_offset_.back());
     std::vector<std::atomic<uint64_t>> cell_counts(auto_ ? layout_.detector_points() : 0);
     std::vector<double> cell_path(auto_ ? layout_.detector_points() : 0);
@@ -244,6 +245,8 @@ class merging_integrator final : public integrator {
             const visible_point& vp = rec[k].eye.vp;
             positions[k] = vp.p;
             radii[k] = vp.kind == vp_kind::none ? 0.0 : std::sqrt(2.0 * vp.r2);
+            axes[k] = vp.kind == vp_kind::cone ? vp.ws : vec3::Zero();
+            sin_outer[k] = vp.kind == vp_kind::cone ? std::sqrt(std::min(1.0, 2.0 * vp.s)) : 1.0;
           }
         });
         if (auto_)
@@ -258,7 +261,7 @@ class merging_integrator final : public integrator {
           });
         for (auto& n : counters) n.store(0, std::memory_order_relaxed);
         for (auto& n : cell_counts) n.store(0, std::memory_order_relaxed);
-        grid.build(positions, radii);
+        grid.build(positions, radii, axes, sin_outer);
 
         // 2. Photons.
         const uint64_t chunk = 1024, n = pass_photons_;
@@ -269,7 +272,7 @@ class merging_integrator final : public integrator {
           const auto hook = [&](const ray_hit& h, const vec3& d, double q) {
             if (auto_) count_cell(h, d, cell_counts);
             const int region = regions.region(h.geom, h.prim);
-            grid.for_each_candidate(h.p, [&](uint32_t k) { merge(k, h, d, q, region, rec, counters); });
+            grid.for_each_candidate(h.p, -d, [&](uint32_t k) { merge(k, h, d, q, region, rec, counters); });
           };
           for (uint64_t ch = range.begin(); ch != range.end(); ++ch)
             for (uint64_t i = ch * chunk; i < std::min(n, (ch + 1) * chunk); ++i) {
@@ -494,7 +497,7 @@ class merging_integrator final : public integrator {
     const size_t k = detector_slots_ + pix;
     const eye_record& e = rec[k].eye;
     const visible_point& vp = e.vp;
-    double v = e.direct + e.suffix_w, b = 0.0, f_merge = 0.0, merged = 0.0;
+    double v = e.direct + e.suffix_w, b = 0.0, f_merge = 0.0, merged = 0.0, only = 0.0;
     if (vp.kind == vp_kind::cone || vp.kind == vp_kind::diffuse) {
       const bool cone = vp.kind == vp_kind::cone;
       const size_t off = counter_offset_[k];
@@ -520,6 +523,9 @@ class merging_integrator final : public integrator {
       }
       v += merged;
       f_merge = scale * double(counters[off + 18].load()) / fixed_one;
+      // Light only photons find (from point sources, through diffuse vertices): no eye path
+      // could have brought it instead.
+      only = cone ? std::max(0.0, scale * tu.c[1][1] - f_merge) : merged;
       kernel_state& ks = kernels_[k];
       if (ks.initialized == 0.0) {
         ks.initialized = 1.0;
@@ -539,9 +545,9 @@ class merging_integrator final : public integrator {
       technique_.add(2 * pix + 1, r, f_merge);
       hits_[2 * pix] += e.suffix_u > 0.0;
       hits_[2 * pix + 1] += f_merge > 0.0;
-      // What share of this pass's light came from merging photons (for the pass size).
-      const double total = v + rec[k].extra;
-      merge_share_[pix] = total > 0.0 ? std::clamp(merged / total, 0.0, 1.0) : merge_share_[pix];
+      // Light of this pass, and of it what only photons find (for the pass size).
+      light_[2 * pix] += (v + rec[k].extra) / E;
+      light_[2 * pix + 1] += only;
     }
   }
 
@@ -560,6 +566,7 @@ class merging_integrator final : public integrator {
     if (passes_done < R || passes_done % R != 0) return;
     const double n = double(passes_done);
     const size_t pixels = odds_.size();
+    efficiency_[0] = efficiency_[1] = 0.0;
     for (size_t pix = 0; pix < pixels; ++pix) {
       double v_eye = technique_.effective_variance(2 * pix);
       double v_merge = technique_.effective_variance(2 * pix + 1);
@@ -580,6 +587,8 @@ class merging_integrator final : public integrator {
       // The pass's further path-traced samples make the eye side E times better.
       const double v_path = v_eye / double(eye_samples_);
       const double w = v_path / (v_path + v_merge + n * bias * bias);
+      efficiency_[0] += v_eye;                       // per eye sample
+      efficiency_[1] += v_merge + n * bias * bias;   // per pass of this many photons
       if (!std::isfinite(w)) continue;
       const double wc = std::clamp(w, 1e-4, 1.0 - 1e-4);
       odds_[pix] = wc / (1.0 - wc);
@@ -615,33 +624,50 @@ class merging_integrator final : public integrator {
     return w > 0.5 * double(cell_weight_.size());
   }
 
-  // auto without a given pass size: photons per pass follow what the estimates need. Photons
-  // matter to a camera pixel in proportion to the share of its light that came from merging,
-  // and to a detector cell by the weight of its histogram; the pass's ray segments spent on
-  // photons are steered towards that share (at most 2x up or down a pass, between 1/256 and 4x
-  // the first pass size). Segment counts, not seconds: the result stays a function of the seed.
+  // auto without a given pass size: after every round the ray segments of a pass are split
+  // between photons and eye samples by the two sides' efficiencies (precision per segment) on
+  // the paths both can find: 1 / (sum of variances x segments) for the eye continuation per
+  // sample and for the merge per pass. The more efficient side gets most of the work, but
+  // photons keep at least the share of the light only they find (point sources, diffuse
+  // vertices, detector histograms). Eye samples first (1 to 16 per pixel and pass), then
+  // photons (1024 to 256 times the first pass), at most 4x either way a round (pass by pass in
+  // the first round, towards an even split). Segment counts, not seconds: the run stays a
+  // function of the seed.
   void adapt_photon_count(int passes_done, double photon_segments, double eye_segments) {
-    if (passes_done < st_.replicates) return;
-    double need = 0.0, n = 0.0;
-    for (double m : merge_share_) need += m, n += 1.0;
-    double camera_need = n > 0.0 ? need / n : 0.0, detector_need = 0.0;
+    const int R = st_.replicates;
+    // Until the first round has measured both sides: an even split of the work, pass by pass.
+    const bool early = passes_done < R;
+    if (!early && passes_done % R != 0) return;
+    double light = 0.0, only = 0.0;
+    for (size_t i = 0; i + 1 < light_.size(); i += 2) light += light_[i], only += light_[i + 1];
+    std::fill(light_.begin(), light_.end(), 0.0);
+    double need = light > 0.0 ? std::clamp(only / light, 0.0, 1.0) : (s_.cameras().empty() ? 0.0 : 1.0);
     for (size_t d = 0; d < s_.detectors().size(); ++d) {
       const size_t first = layout_.detector_offset(d), cells = size_t(s_.detectors()[d].cell_count());
       double w = 0.0;
       for (size_t q = first; q < first + cells; ++q) w += cell_weight_[q];
-      detector_need = std::max(detector_need, w / double(cells));
+      need = std::max(need, w / double(cells));
     }
-    // Cameras whose light the eye paths find get up to 16 eye samples per pass (the pass's
-    // photons, grid and update are shared by all of them), changed after complete rounds.
-    if (passes_done % st_.replicates == 0 && !s_.cameras().empty())
-      eye_samples_ = std::clamp(int(std::lround(1.0 / std::max(camera_need, 1.0 / 16.0))), 1, 16);
-    const double target = std::clamp(std::max(camera_need, detector_need), 0.02, 0.98);
-    const double total = photon_segments + eye_segments;
-    if (!(total > 0.0) || !(photon_segments > 0.0)) return;
-    const double share = std::clamp(photon_segments / total, 1e-6, 1.0 - 1e-6);
-    const double factor = std::clamp((target / (1.0 - target)) / (share / (1.0 - share)), 0.5, 2.0);
-    const double lo = std::max(1024.0, double(photons_) / 256.0), hi = 4.0 * double(photons_);
-    pass_photons_ = uint64_t(std::clamp(double(pass_photons_) * factor, lo, hi));
+    const double per_sample = eye_segments / double(eye_samples_);
+    if (!(photon_segments > 0.0) || !(per_sample > 0.0)) return;
+    double target = need;
+    if (early) {
+      target = std::max(need, 0.5);
+    } else if (efficiency_[0] > 0.0 && efficiency_[1] > 0.0) {
+      const double rho = (efficiency_[0] * per_sample) / (efficiency_[1] * photon_segments);
+      target = std::max(need, std::clamp(rho * rho / (1.0 + rho * rho), 0.05, 0.95));
+    } else if (efficiency_[1] > 0.0 || !(efficiency_[0] > 0.0)) {
+      target = std::max(need, 0.5);
+    }
+    target = std::clamp(target, 0.02, 0.98);
+    // Scale photons / (E x eye work) by f: eye samples first, then the photon count.
+    double f = std::clamp((target / (1.0 - target)) / (photon_segments / (double(eye_samples_) * per_sample)),
+                          0.25, 4.0);
+    const int E = std::clamp(int(std::lround(double(eye_samples_) / f)), 1, s_.cameras().empty() ? 1 : 16);
+    f *= double(E) / double(eye_samples_);
+    eye_samples_ = E;
+    const double lo = 1024.0, hi = 256.0 * double(photons_);
+    pass_photons_ = uint64_t(std::clamp(double(pass_photons_) * f, lo, hi));
   }
 
   // --- Results and state -----------------------------------------------------------------
@@ -705,7 +731,7 @@ class merging_integrator final : public integrator {
     w.f64s(cell_hist_.state());
     w.f64s(cell_path_.state());
     for (const std::vector<double>* v : {&odds_, &hits_, &init_kernel_, &cell_weight_, &path_on_,
-                                         &merge_share_})
+                                         &light_, &efficiency_})
       w.f64s(*v);
     w.u64(eye_segments_);
     w.u64(pass_photons_);
@@ -729,7 +755,8 @@ class merging_integrator final : public integrator {
   bool adapt_photons_ = false;
   int eye_samples_ = 1;            // auto: eye samples per camera pixel and pass
   std::vector<double> eye_index_;  // per replicate: eye samples of its sequences used so far
-  std::vector<double> merge_share_;  // auto, per pixel: share of its last sample from merging
+  std::vector<double> light_;       // auto, per pixel this round: light, and what only photons find
+  std::vector<double> efficiency_;  // auto: image-level variance sums of the eye and merge sides
   double diag_ = 1.0, r0_ = 1.0;
   // Eye slots: sppm detector visible points, then camera pixels.
   size_t detector_slots_ = 0, slots_ = 0;
