@@ -24,16 +24,32 @@ void kernel_tally::set_measures(const double area[kernel_levels], bool cone) {
 }
 
 void kernel_state::save(double* o) const {
-  const double v[size] = {r2, s, initialized, as, bs, vs, aa, ba, va, counts, measure, passes};
+  const double v[size] = {r2, s, initialized, as, bs, vs, aa, ba, va, counts, measure, passes,
+                          order[0], order[1], order[2], order[3], order[4], order[5], order[6], order[7]};
   std::copy(v, v + size, o);
-  o[size - 1] = passes;
-  (void)classic_n;
 }
 
 void kernel_state::load(const double* i) {
   r2 = i[0], s = i[1], initialized = i[2], as = i[3], bs = i[4], vs = i[5];
   aa = i[6], ba = i[7], va = i[8], counts = i[9], measure = i[10], passes = i[11];
+  std::copy(i + 12, i + 20, order);
   classic_n = counts;  // the classic rule accumulates alpha * M in counts (see classic_kernel)
+}
+
+void kernel_state::add_differences(int dim, double outer, double inner) {
+  order[4 * dim] += outer;
+  order[4 * dim + 1] += outer * outer;
+  order[4 * dim + 2] += inner;
+  order[4 * dim + 3] += inner * inner;
+}
+
+double kernel_state::bias_factor(int dim) const {
+  const double so = order[4 * dim], so2 = order[4 * dim + 1], si = order[4 * dim + 2], si2 = order[4 * dim + 3];
+  // Both differences significant (2 sigma of their sums) and of one sign: their ratio is 2^q.
+  if (!(std::abs(si) > 2.0 * std::sqrt(si2)) || !(std::abs(so) > 2.0 * std::sqrt(so2)) || so * si <= 0.0)
+    return so * si < 0.0 && std::abs(si) > 2.0 * std::sqrt(si2) ? 1.0 / (std::sqrt(2.0) - 1.0) : 1.0;
+  const double q = std::clamp(std::log2(so / si), 0.5, 1.5);
+  return 1.0 / (std::pow(2.0, q) - 1.0);
 }
 
 namespace {

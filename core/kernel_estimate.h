@@ -57,7 +57,7 @@ struct kernel_tally {
   void set_measures(const double area[kernel_levels], bool cone);
 };
 
-// Bandwidth state of one visible point across passes (checkpointed as 12 doubles).
+// Bandwidth state of one visible point across passes (checkpointed as 20 doubles).
 struct kernel_state {
   double r2 = 0.0;  // middle squared radius (mm^2)
   double s = 0.0;   // middle sin^2 of the cone half-angle (cones only)
@@ -67,10 +67,20 @@ struct kernel_state {
   double counts = 0.0, measure = 0.0;
   double passes = 0.0;
   double classic_n = 0.0;  // classic rule: accumulated photon count N
+  // Order of the bias per dimension (0 spatial, 1 angular): sums and squares of the outer
+  // (L(2x) - L(x)) and inner (L(x) - L(x/2)) differences of every pass.
+  double order[8] = {};
 
-  static constexpr int size = 12;
+  static constexpr int size = 20;
   void save(double* out) const;
   void load(const double* in);
+  void add_differences(int dim, double outer, double inner);
+  // kappa in bias = kappa [L(2x) - L(x)]: the leading bias ~ x^q of bandwidth x (x = r^2 or
+  // sin^2) gives outer / inner = 2^q and kappa = 1 / (2^q - 1): 1 where the radiance is smooth
+  // (q = 1), 2.41 at an edge (q = 1/2) or where the kernel is far wider than the light it
+  // gathers (the inner difference larger than the outer; q is kept in [1/2, 3/2]); 1 while
+  // the differences are not significant.
+  double bias_factor(int dim) const;
 };
 
 struct kernel_limits {

@@ -70,12 +70,57 @@ class forward_integrator final : public integrator {
     out.stopped_by = partial ? "interrupt" : loop.stopped_by == "passes" ? "photons" : loop.stopped_by;
     out.photons.complete = out.complete;
     out.passes_done = loop.passes_done;
+    histogram_estimates(out);
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out.photons.seconds = out.seconds;
     return out;
   }
 
  private:
+  // The histogram's cells (lux) and flux with errors from the photon batches, so every method
+  // returns detector estimates (analysis/ reduces the same counts for the uniformity errors).
+  void histogram_estimates(solver_output& out) const {
+    const trace_result& t = out.photons;
+    const int B = t.batches;
+    const auto from_batches = [&](const std::vector<double>& per_batch_counts, double scale) {
+      std::vector<double> v, none;
+      double total = 0.0, photons = 0.0;
+      for (int b = 0; b < B; ++b) {
+        total += per_batch_counts[size_t(b)];
+        photons += double(t.batch_photons[size_t(b)]);
+        if (t.batch_photons[size_t(b)] > 0)
+          v.push_back(per_batch_counts[size_t(b)] / double(t.batch_photons[size_t(b)]) * scale);
+      }
+      none.assign(v.size(), 0.0);
+      estimate_summary e = summarize_replicates(v, none, st_.confidence);
+      e.value = photons > 0.0 ? total / photons * scale : 0.0;  // pooled over all photons
+      return estimate{e.value, e.stderr_, 0.0, e.error};
+    };
+    for (size_t d = 0; d < t.detectors.size(); ++d) {
+      const irradiance_detector& det = s_.detectors()[d];
+      const detector_counts& c = t.detectors[d];
+      detector_estimate de;
+      de.estimator = "histogram";
+      de.cells.width = det.nx;
+      de.cells.height = det.ny;
+      const double flux = s_.total_flux_lm(), lux = flux / (det.cell_area_mm2() * 1e-6);
+      std::vector<double> per_batch(static_cast<size_t>(B), 0.0), in_cell(static_cast<size_t>(B), 0.0);
+      for (int k = 0; k < c.cells; ++k) {
+        for (int b = 0; b < B; ++b) {
+          in_cell[size_t(b)] = double(c.counts[size_t(b) * c.cells + size_t(k)]);
+          per_batch[size_t(b)] += in_cell[size_t(b)];
+        }
+        de.cells.pixels.push_back(from_batches(in_cell, lux));
+      }
+      de.flux_lm = from_batches(per_batch, flux);
+      double m = 0.0;
+      for (const estimate& e : de.cells.pixels) m += e.value;
+      de.cells.mean = {m / double(std::max(1, c.cells)), de.flux_lm.stderr_ / (det.area_mm2() * 1e-6),
+                       0.0, de.flux_lm.error / (det.area_mm2() * 1e-6)};
+      out.detectors.push_back(std::move(de));
+    }
+  }
+
   // Largest error bound of a detector flux relative to the flux (per-batch errors).
   double worst_relative_error() const {
     double worst = 0.0;

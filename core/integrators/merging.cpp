@@ -473,14 +473,16 @@ class merging_integrator final : public integrator {
         const double c1 = c0 + double(counters[off + 1].load()) / fixed_one;
         const double c2 = c1 + double(counters[off + 2].load()) / fixed_one;
         const double n1 = vp.norm_m2, n2 = detector_norm(ref.index, rec[k].x, rec[k].y, 2.0 * vp.r2);
+        const double n0 = detector_norm(ref.index, rec[k].x, rec[k].y, 0.5 * vp.r2);
+        const double L0 = n0 > 0.0 ? photon_flux * c0 / n0 : 0.0;
         const double L1 = n1 > 0.0 ? photon_flux * c1 / n1 : 0.0;
         const double L2 = n2 > 0.0 ? photon_flux * c2 / n2 : 0.0;
         v += L1;
-        b += L2 - L1;
+        b += kernels_[k].bias_factor(0) * (L2 - L1);
+        kernels_[k].add_differences(0, L2 - L1, L1 - L0);
         kernel_tally t;
         double bins[kernel_levels][kernel_levels] = {{0, 0, c0}, {0, 0, c1 - c0}, {0, 0, c2 - c1}};
         t.accumulate_bins(bins);
-        const double n0 = detector_norm(ref.index, rec[k].x, rec[k].y, 0.5 * vp.r2);
         const double areas[kernel_levels] = {n0, n1, n2};
         t.set_measures(areas, false);
         t.clip = n1 / (1e-6 * pi * vp.r2) * double(pass_photons_) / double(photons_);
@@ -514,19 +516,24 @@ class merging_integrator final : public integrator {
       const double scale = vp.norm_m2 > 0.0 ? vp.weight * photon_flux / vp.norm_m2 : 0.0;
       const int top = kernel_levels - 1;
       const auto L = [&](int J, int K) { return tw.m[J][K] > 0.0 ? scale * tw.c[J][K] / tw.m[J][K] : 0.0; };
+      kernel_state& ks = kernels_[k];
       if (cone) {
         merged = L(1, 1);
-        b = (L(2, 1) - merged) + (L(1, 2) - merged);
+        const double ds = L(2, 1) - merged, da = L(1, 2) - merged;
+        b = ks.bias_factor(0) * ds + ks.bias_factor(1) * da;
+        ks.add_differences(0, ds, merged - L(0, 1));
+        ks.add_differences(1, da, merged - L(1, 0));
       } else {
         merged = L(1, top);
-        b = L(2, top) - merged;
+        const double ds = L(2, top) - merged;
+        b = ks.bias_factor(0) * ds;
+        ks.add_differences(0, ds, merged - L(0, top));
       }
       v += merged;
       f_merge = scale * double(counters[off + 18].load()) / fixed_one;
       // Light only photons find (from point sources, through diffuse vertices): no eye path
       // could have brought it instead.
       only = cone ? std::max(0.0, scale * tu.c[1][1] - f_merge) : merged;
-      kernel_state& ks = kernels_[k];
       if (ks.initialized == 0.0) {
         ks.initialized = 1.0;
         init_kernel_[2 * pix] = std::sqrt(vp.r2);

@@ -12,6 +12,7 @@ add_executable(core_tests
   cylinder_detector_test.cpp
   entrance_port_test.cpp
   determinism_test.cpp
+  error_honesty_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lightguide_core GTest::gtest_main)
 
