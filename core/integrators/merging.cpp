@@ -125,6 +125,7 @@ class merging_integrator final : public integrator {
     cell_hist_ = replicate_stats(auto_ ? cells : 0, st.replicates);
     cell_path_ = replicate_stats(auto_ ? cells : 0, st.replicates);
     cell_weight_.assign(auto_ ? cells : 0, 1.0);
+    cell_hits_.assign(auto_ ? cells : 0, 0.0);
     path_on_.assign(s.detectors().size(), auto_ ? 1.0 : 0.0);
 
     eye_.max_specular_depth = st.max_specular_depth;
@@ -172,7 +173,7 @@ class merging_integrator final : public integrator {
       throw checkpoint_error(std::string("checkpoint does not fit: ") + e.what());
     }
     for (std::vector<double>* v : {&odds_, &hits_, &init_kernel_, &cell_weight_, &path_on_,
-                                   &light_, &efficiency_}) {
+                                   &light_, &efficiency_, &cell_hits_}) {
       std::vector<double> x = r.f64s();
       if (x.size() != v->size()) throw checkpoint_error("checkpoint does not fit this scene");
       *v = std::move(x);
@@ -457,6 +458,7 @@ class merging_integrator final : public integrator {
         double v = H;
         if (path_on_[ref.index] != 0.0) {
           cell_path_.add(q, r, cell_path[q]);
+          cell_hits_[q] += cell_path[q] > 0.0;
           v = cell_weight_[q] * H + (1.0 - cell_weight_[q]) * cell_path[q];
         }
         stats_.add(q, r, v);
@@ -612,6 +614,11 @@ class merging_integrator final : public integrator {
         double vh = cell_hist_.effective_variance(q), vp = cell_path_.effective_variance(q);
         vh = std::max(std::isfinite(vh) ? vh : 0.0, lux_per_photon * (mh + 0.5 * lux_per_photon));
         if (!std::isfinite(vp)) vp = HUGE_VAL;
+        // Path samples that rarely find light (a detector lit only through diffuse bounces or
+        // beams) show little spread: at least the Bernoulli variance of their hits.
+        const double mu = std::max(mh, cell_path_.mean(q));
+        const double p = (cell_hits_[q] + 0.5) / (double(passes_done) + 1.0);
+        if (cell_hits_[q] < 16.0) vp = std::max(vp, mu * mu * (1.0 - p) / p);
         const double w = vp / (vh + vp);
         cell_weight_[q] = std::isfinite(w) ? w : 1.0;
         share += 1.0 - cell_weight_[q];
@@ -738,7 +745,7 @@ class merging_integrator final : public integrator {
     w.f64s(cell_hist_.state());
     w.f64s(cell_path_.state());
     for (const std::vector<double>* v : {&odds_, &hits_, &init_kernel_, &cell_weight_, &path_on_,
-                                         &light_, &efficiency_})
+                                         &light_, &efficiency_, &cell_hits_})
       w.f64s(*v);
     w.u64(eye_segments_);
     w.u64(pass_photons_);
@@ -782,6 +789,7 @@ class merging_integrator final : public integrator {
   std::vector<double> init_kernel_;  // per pixel: first radius (mm) and cone half-angle (rad)
   replicate_stats cell_hist_, cell_path_;  // auto, per cell: histogram and path values
   std::vector<double> cell_weight_;        // auto, per cell: the histogram's weight
+  std::vector<double> cell_hits_;          // auto, per cell: passes whose path sample found light
   std::vector<double> path_on_;            // auto, per detector: path samples still taken
   tallies base_;  // photons of the passes before a resume
   uint64_t eye_segments_ = 0;

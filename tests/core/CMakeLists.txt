@@ -13,6 +13,8 @@ add_executable(core_tests
   entrance_port_test.cpp
   determinism_test.cpp
   error_honesty_test.cpp
+  auto_method_test.cpp
+  camera_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lightguide_core GTest::gtest_main)
 
