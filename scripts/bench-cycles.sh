@@ -14,8 +14,8 @@
 #   REF_CSVS      space-separated reference images to use instead of rendering them
 #                 (e.g. a long lightguide run's eye.csv, which carries stderr_cd_m2)
 #   LG_METHODS    lightguide runs: space-separated NAME=SOLVER_JSON (JSON without spaces); each
-#                 gets time_limit_s = the Cycles render time. Default: sppm (the default method)
-#                 and path, each with passes at lightguide's cap so that the time limit ends it.
+#                 gets time_limit_s = the Cycles render time (with no passes or photons given, a
+#                 run goes on until the time limit). Default: the default method (auto) and path.
 #   LG_THREADS    lightguide --threads (2: what Cycles gets)
 #   CALIBRATE     0 skips the calibration renders (bench/cycles/calibrate.py) run first
 set -euo pipefail
@@ -31,9 +31,8 @@ REF_SAMPLES=${REF_SAMPLES:-16384}
 REF_SPLITS=${REF_SPLITS:-4}
 REF_CSVS=${REF_CSVS:-}
 LG_THREADS=${LG_THREADS:-2}
-# lightguide's passes are capped at 1,000,000 today; the time limit ends the run first.
 if [ -z "${LG_METHODS:-}" ]; then
-  LG_METHODS='default={"method":"sppm","passes":1000000,"photons_per_pass":200000} path={"method":"path","passes":1000000}'
+  LG_METHODS='default={} path={"method":"path"}'
 fi
 
 CY="$ROOT/bench/cycles"

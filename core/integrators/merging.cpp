@@ -643,8 +643,8 @@ class merging_integrator final : public integrator {
   // the paths both can find: 1 / (sum of variances x segments) for the eye continuation per
   // sample and for the merge per pass. The more efficient side gets most of the work, but
   // photons keep at least the share of the light only they find (point sources, diffuse
-  // vertices, detector histograms). Eye samples first (1 to 16 per pixel and pass), then
-  // photons (1024 to 256 times the first pass), at most 4x either way a round (pass by pass in
+  // vertices, detector histograms). Eye samples first (1 to 64 per pixel and pass), then
+  // photons (256 to 256 times the first pass), at most 4x either way a round (pass by pass in
   // the first round, towards an even split). Segment counts, not seconds: the run stays a
   // function of the seed.
   void adapt_photon_count(int passes_done, double photon_segments, double eye_segments) {
@@ -677,10 +677,10 @@ class merging_integrator final : public integrator {
     // Scale photons / (E x eye work) by f: eye samples first, then the photon count.
     double f = std::clamp((target / (1.0 - target)) / (photon_segments / (double(eye_samples_) * per_sample)),
                           0.25, 4.0);
-    const int E = std::clamp(int(std::lround(double(eye_samples_) / f)), 1, s_.cameras().empty() ? 1 : 16);
+    const int E = std::clamp(int(std::lround(double(eye_samples_) / f)), 1, s_.cameras().empty() ? 1 : 64);
     f *= double(E) / double(eye_samples_);
     eye_samples_ = E;
-    const double lo = 1024.0, hi = 256.0 * double(photons_);
+    const double lo = 256.0, hi = 256.0 * double(photons_);
     pass_photons_ = uint64_t(std::clamp(double(pass_photons_) * f, lo, hi));
   }
 

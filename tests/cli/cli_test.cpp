@@ -201,7 +201,11 @@ TEST(cli, bad_spec_exits_2_names_pointer_and_writes_nothing) {
 }
 
 TEST(cli, validate_accepts_examples_and_usage_errors_exit_2) {
-  for (const auto& e : examples()) {
+  std::vector<fs::path> specs = examples();
+  // The benchmark scenes (examples/bench/, run by scripts) must stay valid too.
+  for (const auto& e : fs::directory_iterator(fs::path(LIGHTGUIDE_EXAMPLES) / "bench"))
+    if (e.path().extension() == ".json") specs.push_back(e.path());
+  for (const auto& e : specs) {
     const auto r = run("validate " + e.string());
     EXPECT_EQ(r.code, 0) << e << r.out;
     EXPECT_NE(r.out.find("valid"), std::string::npos);
