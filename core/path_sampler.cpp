@@ -15,8 +15,7 @@ path_sampler::path_sampler(const scene& s, int max_depth) : s_(s), max_depth_(ma
 
 double path_sampler::camera_sample(size_t c, int pixel, sample_stream& u, uint64_t& segments) const {
   const auto& cam = s_.cameras()[c];
-  const auto [jx, jy] = u.get2d();
-  const auto [lu, lv] = u.get2d();
+  const auto [jx, jy, lu, lv] = u.get4d();
   const camera_ray r =
       cam.generate_ray(cam.kind == camera_kind::meter ? jx : pixel % cam.width + jx,
                        cam.kind == camera_kind::meter ? jy : pixel / cam.width + jy, lu, lv);

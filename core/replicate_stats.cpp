@@ -90,15 +90,16 @@ double student_t_quantile(double p, int dof) {
 }
 
 estimate_summary summarize_replicates(const std::vector<double>& v, const std::vector<double>& b,
-                                      double confidence) {
+                                      double confidence, const std::vector<double>& weights) {
   estimate_summary s;
   const size_t n = v.size();
   s.replicates = int(n);
   if (n == 0) return s;
-  double mv = 0.0, mb = 0.0;
-  for (size_t r = 0; r < n; ++r) mv += v[r], mb += b[r];
-  mv /= double(n);
-  mb /= double(n);
+  const auto W = [&](size_t r) { return weights.empty() ? 1.0 : weights[r]; };
+  double sw = 0.0, mv = 0.0, mb = 0.0;
+  for (size_t r = 0; r < n; ++r) sw += W(r), mv += W(r) * v[r], mb += W(r) * b[r];
+  mv /= sw;
+  mb /= sw;
   s.value = mv;
   s.bias = mb;
   if (n < 2) {
@@ -107,13 +108,13 @@ estimate_summary summarize_replicates(const std::vector<double>& v, const std::v
   }
   double ssv = 0.0, ssc = 0.0;
   for (size_t r = 0; r < n; ++r) {
-    ssv += (v[r] - mv) * (v[r] - mv);
+    ssv += W(r) * (v[r] - mv) * (v[r] - mv);
     const double c = (v[r] - b[r]) - (mv - mb);
-    ssc += c * c;
+    ssc += W(r) * c * c;
   }
-  const double nn = double(n);
-  s.stderr_ = std::sqrt(ssv / (nn * (nn - 1.0)));
-  const double corrected = std::sqrt(ssc / (nn * (nn - 1.0)));
+  const double dof = double(n) - 1.0;
+  s.stderr_ = std::sqrt(ssv / (dof * sw));
+  const double corrected = std::sqrt(ssc / (dof * sw));
   s.error = std::abs(mb) + student_t_quantile(0.5 + 0.5 * confidence, int(n) - 1) * corrected;
   return s;
 }
@@ -137,22 +138,25 @@ replicate_stats::replicate_stats(size_t quantities, int replicates, std::vector<
     throw std::invalid_argument("replicate_stats: groups must start at quantity 0");
 }
 
-void replicate_stats::replicate_means(size_t q, std::vector<double>& v, std::vector<double>& b) const {
+void replicate_stats::replicate_means(size_t q, std::vector<double>& v, std::vector<double>& b,
+                                      std::vector<double>* w) const {
   v.clear();
   b.clear();
+  if (w) w->clear();
   const double* passes = &passes_[group_of(q) * size_t(replicates_)];
   for (int r = 0; r < replicates_; ++r) {
     const double n = passes[r];
     if (n == 0.0) continue;
+    if (w) w->push_back(n);
     v.push_back(sums_[(q * size_t(replicates_) + size_t(r)) * 2] / n);
     b.push_back(sums_[(q * size_t(replicates_) + size_t(r)) * 2 + 1] / n);
   }
 }
 
 estimate_summary replicate_stats::summary(size_t q, double confidence) const {
-  std::vector<double> v, b;
-  replicate_means(q, v, b);
-  return summarize_replicates(v, b, confidence);
+  std::vector<double> v, b, w;
+  replicate_means(q, v, b, &w);
+  return summarize_replicates(v, b, confidence, w);
 }
 
 double replicate_stats::mean(size_t q) const {
@@ -166,17 +170,15 @@ double replicate_stats::mean(size_t q) const {
 }
 
 double replicate_stats::effective_variance(size_t q) const {
-  std::vector<double> v, b;
-  replicate_means(q, v, b);
+  std::vector<double> v, b, w;
+  replicate_means(q, v, b, &w);
   if (v.size() < 2) return std::numeric_limits<double>::quiet_NaN();
-  double m = 0.0, n = 0.0;
-  for (double x : v) m += x;
-  m /= double(v.size());
+  double m = 0.0, sw = 0.0;
+  for (size_t r = 0; r < v.size(); ++r) m += w[r] * v[r], sw += w[r];
+  m /= sw;
   double ss = 0.0;
-  for (double x : v) ss += (x - m) * (x - m);
-  const double* passes = &passes_[group_of(q) * size_t(replicates_)];
-  for (int r = 0; r < replicates_; ++r) n += passes[r];
-  return (n / double(v.size())) * ss / double(v.size() - 1);
+  for (size_t r = 0; r < v.size(); ++r) ss += w[r] * (v[r] - m) * (v[r] - m);
+  return ss / double(v.size() - 1);  // per unit weight (one pass of weight 1)
 }
 
 std::vector<double> replicate_stats::state() const {

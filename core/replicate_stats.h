@@ -37,9 +37,13 @@ double student_t_quantile(double p, int dof);
 // Standard normal quantile.
 double normal_quantile(double p);
 
-// Summary from per-replicate means of a value and of its bias estimate.
+// Summary from per-replicate means of a value and of its bias estimate, each replicate
+// weighted by the weight of its passes (empty: equal weights). A replicate's mean has a
+// variance inversely proportional to its weight, so the mean is the weighted mean and its
+// variance sigma^2 / sum(W), with sigma^2 = sum W_r (m_r - m)^2 / (R - 1).
 estimate_summary summarize_replicates(const std::vector<double>& value_means,
-                                      const std::vector<double>& bias_means, double confidence);
+                                      const std::vector<double>& bias_means, double confidence,
+                                      const std::vector<double>& weights = {});
 // An unbiased estimate with a standard error from `dof` degrees of freedom.
 estimate_summary unbiased_summary(double value, double stderr_, int dof, double confidence);
 
@@ -67,8 +71,10 @@ class replicate_stats {
     for (size_t g = 0; g < weight_.size(); ++g) passes_[g * size_t(replicates_) + size_t(r)] += weight_[g];
   }
 
-  // Replicate means of quantity q (value, bias); replicates without passes are skipped.
-  void replicate_means(size_t q, std::vector<double>& v, std::vector<double>& b) const;
+  // Replicate means of quantity q (value, bias) and their weights; replicates without passes
+  // are skipped.
+  void replicate_means(size_t q, std::vector<double>& v, std::vector<double>& b,
+                       std::vector<double>* w = nullptr) const;
   estimate_summary summary(size_t q, double confidence) const;
   // Mean of quantity q over all passes, and its per-pass variance as the replicates show it
   // (mean passes per replicate x variance of the replicate means): for i.i.d. passes the
@@ -81,10 +87,11 @@ class replicate_stats {
   template <class weight_fn>
   estimate_summary combination(size_t first, size_t last, weight_fn&& weight,
                                double confidence) const {
-    std::vector<double> v, b;
+    std::vector<double> v, b, w;
     const double* passes = &passes_[group_of(first) * size_t(replicates_)];
     for (int r = 0; r < replicates_; ++r) {
       if (passes[r] == 0) continue;
+      w.push_back(passes[r]);
       double sv = 0.0, sb = 0.0;
       for (size_t q = first; q < last; ++q) {
         const double w = weight(q);
@@ -94,7 +101,7 @@ class replicate_stats {
       v.push_back(sv / passes[r]);
       b.push_back(sb / passes[r]);
     }
-    return summarize_replicates(v, b, confidence);
+    return summarize_replicates(v, b, confidence, w);
   }
 
   // Flat state for checkpoints: the pass counts, then the sums.

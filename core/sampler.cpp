@@ -54,6 +54,51 @@ uint32_t sobol_dim1(uint32_t i) {
   return x;
 }
 
+namespace {
+
+// Direction numbers of the first four Sobol dimensions: x (van der Corput), the Pascal matrix,
+// then the primitive polynomials x^2 + x + 1 (m = 1, 3) and x^3 + x + 1 (m = 1, 3, 1), by the
+// Bratley-Fox recurrence v_k = a_1 v_(k-1) ^ ... ^ v_(k-s) ^ (v_(k-s) >> s).
+struct sobol_table {
+  uint32_t v[4][32];
+  sobol_table() {
+    for (int k = 0; k < 32; ++k) v[0][k] = 1u << (31 - k);
+    v[1][0] = 1u << 31;
+    for (int k = 1; k < 32; ++k) v[1][k] = v[1][k - 1] ^ (v[1][k - 1] >> 1);
+    const struct {
+      int s;
+      uint32_t a;  // inner coefficients a_1 .. a_(s-1), a_1 the highest bit
+      uint32_t m[3];
+    } poly[2] = {{2, 1, {1, 3, 0}}, {3, 1, {1, 3, 1}}};
+    for (int d = 0; d < 2; ++d) {
+      uint32_t* w = v[2 + d];
+      const int s = poly[d].s;
+      for (int k = 0; k < s; ++k) w[k] = poly[d].m[k] << (31 - k);
+      for (int k = s; k < 32; ++k) {
+        uint32_t x = w[k - s] ^ (w[k - s] >> s);
+        for (int j = 1; j < s; ++j)
+          if ((poly[d].a >> (s - 1 - j)) & 1u) x ^= w[k - j];
+        w[k] = x;
+      }
+    }
+  }
+};
+
+const sobol_table& sobol_directions() {
+  static const sobol_table t;
+  return t;
+}
+
+}  // namespace
+
+uint32_t sobol32(uint32_t i, int d) {
+  const uint32_t* v = sobol_directions().v[d];
+  uint32_t x = 0;
+  for (int k = 0; i; i >>= 1, ++k)
+    if (i & 1u) x ^= v[k];
+  return x;
+}
+
 sample_stream::sample_stream(uint64_t seed, uint64_t point, uint64_t index)
     : seed_(seed), point_(point), index_(index),
       rng_(seed, hash_combine(0x5a3c1e0full + point, index)) {}
@@ -76,6 +121,26 @@ std::array<double, 2> sample_stream::get2d() {
   const uint32_t i = block_permute32(uint32_t(index_), hash32(seed_, point_, 2 * d));
   return {to_unit(owen_scramble32(reverse_bits32(i), hash32(seed_, point_, 2 * d + 1))),
           to_unit(owen_scramble32(sobol_dim1(i), hash32(seed_, point_, 2 * d + 3)))};
+}
+
+}  // namespace lg
+
+namespace lg {
+
+std::array<double, 4> sample_stream::get4d() {
+  if (dim_ + 3 >= stratified_dims || index_ > UINT32_MAX) {
+    dim_ = stratified_dims;
+    std::array<double, 4> r;
+    for (double& x : r) x = rng_.uniform();
+    return r;
+  }
+  const int d = dim_;
+  dim_ += 4;
+  const uint32_t i = block_permute32(uint32_t(index_), hash32(seed_, point_, 2 * d));
+  std::array<double, 4> r;
+  for (int k = 0; k < 4; ++k)
+    r[std::size_t(k)] = to_unit(owen_scramble32(sobol32(i, k), hash32(seed_, point_, 2 * d + 1 + 2 * k)));
+  return r;
 }
 
 }  // namespace lg

@@ -33,6 +33,10 @@ class sample_stream {
 
   double get1d();
   std::array<double, 2> get2d();
+  // Four dimensions stratified jointly (the first four Sobol dimensions, one index permutation):
+  // pixel position and lens together, so a thin-lens pixel's 4-D integral is sampled as a
+  // whole (Burley 2020 pads Sobol in 4-D blocks for the same reason).
+  std::array<double, 4> get4d();
   int dimension() const { return dim_; }
 
  private:
@@ -52,5 +56,7 @@ uint32_t block_permute32(uint32_t i, uint32_t seed);
 // Second Sobol dimension (the generator matrix of the Pascal triangle mod 2), as a 32-bit
 // fraction.
 uint32_t sobol_dim1(uint32_t i);
+// Sobol dimension d in [0, 4) (direction numbers of Joe & Kuo 2008), as a 32-bit fraction.
+uint32_t sobol32(uint32_t i, int d);
 
 }  // namespace lg

@@ -214,6 +214,7 @@ class merging_integrator final : public integrator {
     const auto step = [&](int p) {
       const int r = p % R;
       eye_.photon_count = double(pass_photons_);
+      eye_.eye_samples = double(eye_samples_);
       const uint64_t photon_segments_before = photon_segments(local);
       uint64_t eye_before = 0;
       for (uint64_t n : slot_segments) eye_before += n;
@@ -374,8 +375,7 @@ class merging_integrator final : public integrator {
     const point_ref ref = layout_.locate(q);
     const luminance_camera& cam = s_.cameras()[ref.index];
     sample_stream u(seed, q, index);
-    const auto [jx, jy] = u.get2d();
-    const auto [lu, lv] = u.get2d();
+    const auto [jx, jy, lu, lv] = u.get4d();
     const bool meter = cam.kind == camera_kind::meter;
     const double x = meter ? jx : ref.local % cam.width + jx;
     const double y = meter ? jy : ref.local / cam.width + jy;
@@ -645,8 +645,7 @@ class merging_integrator final : public integrator {
   // photons keep at least the share of the light only they find (point sources, diffuse
   // vertices, detector histograms). Eye samples first (1 to 64 per pixel and pass), then
   // photons (256 to 256 times the first pass), at most 4x either way a round (pass by pass in
-  // the first round, towards an even split). Segment counts, not seconds: the run stays a
-  // function of the seed.
+  // the first round). Segment counts, not seconds: the run stays a function of the seed.
   void adapt_photon_count(int passes_done, double photon_segments, double eye_segments) {
     const int R = st_.replicates;
     // Until the first round has measured both sides: an even split of the work, pass by pass.
@@ -666,7 +665,9 @@ class merging_integrator final : public integrator {
     if (!(photon_segments > 0.0) || !(per_sample > 0.0)) return;
     double target = need;
     if (early) {
-      target = std::max(need, 0.5);
+      // Before the sides' efficiencies are known: photons get what the light only they find
+      // needs, at least 5 %, and the eye samples the rest (cheap, and each pixel's own).
+      target = std::max(need, 0.05);
     } else if (efficiency_[0] > 0.0 && efficiency_[1] > 0.0) {
       const double rho = (efficiency_[0] * per_sample) / (efficiency_[1] * photon_segments);
       target = std::max(need, std::clamp(rho * rho / (1.0 + rho * rho), 0.05, 0.95));
@@ -675,8 +676,11 @@ class merging_integrator final : public integrator {
     }
     target = std::clamp(target, 0.02, 0.98);
     // Scale photons / (E x eye work) by f: eye samples first, then the photon count.
+    // The first passes move straight to the split (their samples count little anyway); later
+    // rounds by at most 4x.
+    const double step = early ? 64.0 : 4.0;
     double f = std::clamp((target / (1.0 - target)) / (photon_segments / (double(eye_samples_) * per_sample)),
-                          0.25, 4.0);
+                          1.0 / step, step);
     const int E = std::clamp(int(std::lround(double(eye_samples_) / f)), 1, s_.cameras().empty() ? 1 : 64);
     f *= double(E) / double(eye_samples_);
     eye_samples_ = E;

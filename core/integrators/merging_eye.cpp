@@ -150,7 +150,7 @@ eye_record trace_camera_sample(const scene& s, const eye_tracer_settings& st, si
       const double n_ws = es.transmitted ? cr.it.n2 : cr.it.n1;
       vp.mis_a = odds >= 0.0
                      ? odds / st.q_ref
-                     : st.photon_count * vp.norm_m2 * n_ws * n_ws / st.total_flux_lm;
+                     : st.photon_count * vp.norm_m2 * n_ws * n_ws / st.total_flux_lm / st.eye_samples;
       merged = true;
     }
     beta *= es.weight;

@@ -49,6 +49,8 @@ struct eye_tracer_settings {
   bool continue_past_merge = false;  // auto
   int max_depth = 1000;
   double photon_count = 1.0;         // photons per pass
+  double eye_samples = 1.0;          // eye samples per pixel and pass (the balance heuristic
+                                     // counts the eye side that many times)
   double total_flux_lm = 1.0;
   double q_ref = 1.0;                // largest source Le / n^2 (MIS reference density)
   // First kernels of a pixel (its state not yet initialised): from spec values, or the

@@ -79,6 +79,35 @@ TEST(sampler, two_d_prefixes_are_zero_nets) {
   }
 }
 
+TEST(sampler, four_d_blocks_are_stratified_in_every_dimension_and_jointly_uniform) {
+  // Each coordinate of a 4-D block is a stratified sequence; the block is jointly uniform
+  // (chi-square over a 4^4 grid of 4096 points).
+  for (int k = 1; k <= 10; ++k) {
+    const uint32_t n = 1u << k;
+    std::vector<std::array<int, 4>> bins(n, {0, 0, 0, 0});
+    for (uint32_t i = 0; i < n; ++i) {
+      sample_stream s(9, 31, i);
+      const auto p = s.get4d();
+      for (int d = 0; d < 4; ++d) ++bins[size_t(p[size_t(d)] * n)][size_t(d)];
+    }
+    for (uint32_t b = 0; b < n; ++b)
+      for (int d = 0; d < 4; ++d) ASSERT_EQ(bins[b][size_t(d)], 1) << "dim " << d << " prefix " << n;
+  }
+  std::vector<uint64_t> counts(256, 0);
+  for (uint32_t i = 0; i < 4096; ++i) {
+    sample_stream s(9, 32, i);
+    const auto p = s.get4d();
+    size_t cell = 0;
+    for (int d = 0; d < 4; ++d) cell = cell * 4 + size_t(p[size_t(d)] * 4);
+    ++counts[cell];
+  }
+  const test::chi_square_result r = test::chi_square(counts, std::vector<double>(256, 16.0));
+  EXPECT_GT(r.p, test::false_alarm) << r.summary;
+  // Sobol's 4-D nets are far more even than random points: the chi-square is well below its
+  // 255 degrees of freedom.
+  EXPECT_LT(r.chi2, 255.0) << r.summary;
+}
+
 TEST(sampler, padded_dimensions_are_independent) {
   // Dimensions 0 and 1 (two 1-D draws) of the same point over 4096 samples: each is
   // stratified, and padding pairs them at random, so the joint histogram is uniform.
