@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   lg::solver_settings base = d.solver;
   base.passes = 0;  // open-ended: the time limit decides
   base.photons = 0;
+  base.photons_per_pass = 0;  // auto adapts it; sppm picks it from the points
   base.threads = 0;
 
   lg::solver_settings ref_settings = base;

@@ -58,7 +58,9 @@ class tracer {
   // every surface and detector hit (before the interaction) with the arriving direction d and,
   // when `mis`, q = S Le / n_src^2 of a photon whose path so far is purely specular from an
   // area emitter (S: the survival probabilities of its losses, a mirror's R, bulk absorption),
-  // q = 0 for any other photon (no eye path could have found it instead), and for photons with
+  // q = 0 for other photons an eye path could find only through a diffuse vertex or not at all,
+  // q = -1 for photons from point and beam sources whose path is purely specular (no eye path
+  // can ever find them: only merging sees that light), and q = 0 for photons with
   // mis_max_vertices or more scattering vertices (eye paths stop continuing there).
   template <bool mis = false, class hook>
   void trace(uint64_t stream, int batch, tallies& t, hook&& on_hit) const {
@@ -72,7 +74,7 @@ class tracer {
     while (si + 1 < cumulative_.size() && u >= cumulative_[si]) ++si;
     const emission e = s_.sources()[si]->sample(rng);
     media_stack media = s_.source_media(si);
-    double q = mis ? source_q_[si] : 0.0;
+    double q = mis ? (source_q_[si] > 0.0 ? source_q_[si] : -1.0) : 0.0;
     vec3 o = e.position, d = e.direction;
     const auto& surfaces = s_.surfaces();
     const auto& mediums = s_.media();
@@ -91,7 +93,7 @@ class tracer {
           ++t.ledger.absorbed_bulk[cur];
           return;
         }
-        if (mis && q > 0.0) q *= std::exp(-mediums[cur].absorption_per_mm * h.t);
+        if (mis && q > 0.0) q *= std::exp(-mediums[cur].absorption_per_mm * h.t);  // q < 0 stays
       }
       if (!hit) {
         for (const entrance_port& port : s_.entrances())
@@ -105,7 +107,7 @@ class tracer {
 
       const surface& sf = surfaces[h.surface];
       const double cos_d = d.dot(h.ng);  // < 0: arriving on the side the normal points to
-      on_hit(h, d, bounces < mis_max_vertices ? q : 0.0);
+      on_hit(h, d, bounces < mis_max_vertices || q < 0.0 ? q : 0.0);
 
       if (sf.detector >= 0) {
         const detector_locator& df = frames_[sf.detector];
@@ -139,7 +141,7 @@ class tracer {
         return;
       }
       if (r.kind == scatter_kind::transmitted) media = c.after;
-      if (mis) q = r.specular ? q * r.survival : 0.0;
+      if (mis) q = !r.specular ? 0.0 : q > 0.0 ? q * r.survival : q;
       d = r.dir;
       o = scene::offset_origin(h.p, h.ng, d);
     }

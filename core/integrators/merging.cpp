@@ -50,7 +50,7 @@ namespace lg {
 namespace {
 
 constexpr double fixed_one = double(1 << 20);  // counters hold photons in units of 2^-20
-constexpr int camera_counters = 19;            // 9 weighted bins, 9 plain, 1 overlap count
+constexpr int camera_counters = 20;  // 9 weighted bins, 9 plain, overlap, photon-only count
 constexpr int detector_counters = 3;
 
 void set_ftz() {
@@ -116,10 +116,13 @@ class merging_integrator final : public integrator {
     stats_ = replicate_stats(layout_.points(), st.replicates, {0, layout_.detector_points()});
     technique_ = replicate_stats(2 * pixels, st.replicates);
     odds_.assign(pixels, -1.0);
-    efficiency_.assign(2, 0.0);
     eye_index_.assign(size_t(st.replicates), 0.0);
     light_.assign(2 * pixels, 0.0);
+    split_ = replicate_stats(2 * pixels, st.replicates);
+    sample_weight_.assign(pixels, -1.0);
+    if (auto_ && !s.cameras().empty()) eye_samples_ = 2;
     hits_.assign(2 * pixels, 0.0);
+    split_hits_.assign(2 * pixels, 0.0);
     init_kernel_.assign(2 * pixels, 0.0);
     const size_t cells = layout_.detector_points();
     cell_hist_ = replicate_stats(auto_ ? cells : 0, st.replicates);
@@ -172,8 +175,14 @@ class merging_integrator final : public integrator {
     } catch (const std::invalid_argument& e) {
       throw checkpoint_error(std::string("checkpoint does not fit: ") + e.what());
     }
+    try {
+      split_.restore(r.f64s());
+    } catch (const std::invalid_argument& e) {
+      throw checkpoint_error(std::string("checkpoint does not fit: ") + e.what());
+    }
     for (std::vector<double>* v : {&odds_, &hits_, &init_kernel_, &cell_weight_, &path_on_,
-                                   &light_, &efficiency_, &cell_hits_}) {
+                                   &light_, &cell_hits_, &split_hits_,
+                                   &sample_weight_}) {
       std::vector<double> x = r.f64s();
       if (x.size() != v->size()) throw checkpoint_error("checkpoint does not fit this scene");
       *v = std::move(x);
@@ -181,6 +190,7 @@ class merging_integrator final : public integrator {
     eye_segments_ = r.u64();
     pass_photons_ = r.u64();
     eye_samples_ = int(r.u64());
+    last_target_ = r.f64();
     eye_index_ = r.f64s();
     if (eye_samples_ < 1 || eye_index_.size() != size_t(st_.replicates))
       throw checkpoint_error("checkpoint does not fit this solver");
@@ -233,7 +243,7 @@ class merging_integrator final : public integrator {
           for (size_t k = range.begin(); k != range.end(); ++k) {
             rec[k] = eye_slot(k, seed, index, eye_);
             slot_segments[k] += rec[k].eye.segments;
-            // auto, pixels whose light the eye paths find: more path-traced samples per pass.
+            // auto: path-traced samples of the pixel besides its merging sample.
             if (k >= detector_slots_ && eye_samples_ > 1) {
               const size_t q = layout_.detector_points() + (k - detector_slots_);
               const point_ref ref = layout_.locate(q);
@@ -292,17 +302,21 @@ class merging_integrator final : public integrator {
       });
       stats_.finish_pass(r);
       technique_.finish_pass(r);
+      split_.finish_pass(r);
       if (auto_) {
         cell_hist_.finish_pass(r);
         cell_path_.finish_pass(r);
         update_weights(p + 1);
       }
       if (adapt_photons_) {
-        uint64_t eye_after = 0;
+        uint64_t eye_after = 0, merge_eye = 0;
         for (uint64_t n : slot_segments) eye_after += n;
+        for (size_t k = detector_slots_; k < slots_; ++k) merge_eye += rec[k].eye.segments;
+        const double eye = double(eye_after - eye_before);
         adapt_photon_count(p + 1, double(photon_segments(local) - photon_segments_before),
-                           double(eye_after - eye_before));
+                           double(merge_eye), std::max(0.0, eye - double(merge_eye)));
       }
+      if ((p + 1) % R == 0) update_sample_weights(p + 1);
     };
     const auto snapshot = [&](int passes_done) { return state(passes_done, local); };
     const pass_loop_result loop =
@@ -430,8 +444,8 @@ class merging_integrator final : public integrator {
     const size_t bin = size_t(j * kernel_levels + l);
     counters[off + bin].fetch_add(uint64_t(std::llround(w * fixed_one)), std::memory_order_relaxed);
     counters[off + 9 + bin].fetch_add(uint64_t(fixed_one), std::memory_order_relaxed);
-    if (q > 0.0 && j <= 1 && l <= 1)
-      counters[off + 18].fetch_add(uint64_t(fixed_one), std::memory_order_relaxed);
+    if (j <= 1 && l <= 1 && q != 0.0)
+      counters[off + (q > 0.0 ? 18 : 19)].fetch_add(uint64_t(fixed_one), std::memory_order_relaxed);
   }
 
   // --- Update ----------------------------------------------------------------------------
@@ -533,9 +547,8 @@ class merging_integrator final : public integrator {
       }
       v += merged;
       f_merge = scale * double(counters[off + 18].load()) / fixed_one;
-      // Light only photons find (from point sources, through diffuse vertices): no eye path
-      // could have brought it instead.
-      only = cone ? std::max(0.0, scale * tu.c[1][1] - f_merge) : merged;
+      // Light no eye path can find (point and beam sources through specular chains).
+      only = std::min(merged, scale * double(counters[off + 19].load()) / fixed_one);
       if (ks.initialized == 0.0) {
         ks.initialized = 1.0;
         init_kernel_[2 * pix] = std::sqrt(vp.r2);
@@ -545,19 +558,30 @@ class merging_integrator final : public integrator {
       if (cone) ks.s = vp.s;
       adapt(ks, tu, cone, camera_limits_);
     }
-    // The pass's value: the merging sample and the further path-traced ones, equally weighted
-    // (each is an unbiased estimate of the pixel, the first one up to its kernel bias).
-    const double E = double(eye_samples_);
-    stats_.add(q, r, (v + rec[k].extra) / E, b / E);
-    if (auto_) {
-      technique_.add(2 * pix, r, e.suffix_u);
-      technique_.add(2 * pix + 1, r, f_merge);
-      hits_[2 * pix] += e.suffix_u > 0.0;
-      hits_[2 * pix + 1] += f_merge > 0.0;
-      // Light of this pass, and of it what only photons find (for the pass size).
-      light_[2 * pix] += (v + rec[k].extra) / E;
-      light_[2 * pix + 1] += only;
+    if (!auto_ || eye_samples_ < 2) {
+      stats_.add(q, r, v, b);
+      return;
     }
+    // auto: the merging sample's light that path tracing could find too (all but `only`) and
+    // the pass's path-traced samples estimate the same thing. Where path samples are the
+    // efficient side (E > 2) every sample counts the same: their variance estimates from a few
+    // dozen passes are not good enough to weight them apart (on the rod of DESIGN.md that
+    // cost 2x in MSE). Where merging is (E = 2, one path sample), the two are weighted by
+    // their inverse variances from earlier rounds.
+    const double rest = v - only, path = rec[k].extra / double(eye_samples_ - 1);
+    const double w0 = sample_weight_[pix] >= 0.0 && eye_samples_ == 2 ? sample_weight_[pix]
+                                                                      : 1.0 / double(eye_samples_);
+    stats_.add(q, r, only + w0 * rest + (1.0 - w0) * path, w0 * b);
+    split_.add(2 * pix, r, rest);
+    split_.add(2 * pix + 1, r, path);
+    technique_.add(2 * pix, r, e.suffix_u);
+    technique_.add(2 * pix + 1, r, f_merge);
+    hits_[2 * pix] += e.suffix_u > 0.0;
+    hits_[2 * pix + 1] += f_merge > 0.0;
+    split_hits_[2 * pix] += rest > 0.0;
+    split_hits_[2 * pix + 1] += path > 0.0;
+    light_[2 * pix] += only + w0 * rest + (1.0 - w0) * path;
+    light_[2 * pix + 1] += only;
   }
 
   void adapt(kernel_state& ks, const kernel_tally& t, bool cone, const kernel_limits& lim) {
@@ -575,7 +599,6 @@ class merging_integrator final : public integrator {
     if (passes_done < R || passes_done % R != 0) return;
     const double n = double(passes_done);
     const size_t pixels = odds_.size();
-    efficiency_[0] = efficiency_[1] = 0.0;
     for (size_t pix = 0; pix < pixels; ++pix) {
       double v_eye = technique_.effective_variance(2 * pix);
       double v_merge = technique_.effective_variance(2 * pix + 1);
@@ -593,11 +616,7 @@ class merging_integrator final : public integrator {
       const kernel_state& ks = kernels_[detector_slots_ + pix];
       const kernel_bias_model bm = bias_model(ks, true);
       const double bias = (bm.rho_s * ks.r2 + bm.rho_a * ks.s) * m_merge;
-      // The pass's further path-traced samples make the eye side E times better.
-      const double v_path = v_eye / double(eye_samples_);
-      const double w = v_path / (v_path + v_merge + n * bias * bias);
-      efficiency_[0] += v_eye;                       // per eye sample
-      efficiency_[1] += v_merge + n * bias * bias;   // per pass of this many photons
+      const double w = v_eye / (v_eye + v_merge + n * bias * bias);
       if (!std::isfinite(w)) continue;
       const double wc = std::clamp(w, 1e-4, 1.0 - 1e-4);
       odds_[pix] = wc / (1.0 - wc);
@@ -638,51 +657,105 @@ class merging_integrator final : public integrator {
     return w > 0.5 * double(cell_weight_.size());
   }
 
+  // auto, cameras: per pixel the variance of the merging sample (less the light only photons
+  // find, plus its squared bias x passes) and of one path-traced sample, from the passes so
+  // far, with the Bernoulli floor for rare successes. Their sums over the image (a[0], a[1]).
+  void sample_variances(int passes_done, std::vector<double>& v0, std::vector<double>& vp,
+                        double a[2]) const {
+    const size_t pixels = odds_.size();
+    const double n = double(passes_done), paths = double(std::max(1, eye_samples_ - 1));
+    v0.assign(pixels, 0.0);
+    vp.assign(pixels, 0.0);
+    a[0] = a[1] = 0.0;
+    for (size_t pix = 0; pix < pixels; ++pix) {
+      double x = split_.effective_variance(2 * pix), y = split_.effective_variance(2 * pix + 1);
+      if (!std::isfinite(x)) x = 0.0;
+      if (!std::isfinite(y)) y = 0.0;
+      y *= paths;  // per path-traced sample (the passes held E - 1 of them)
+      const double mu = std::max(split_.mean(2 * pix), split_.mean(2 * pix + 1));
+      for (int t = 0; t < 2; ++t) {
+        const double hits = split_hits_[2 * pix + size_t(t)], p = (hits + 0.5) / (n + 1.0);
+        double& v = t == 0 ? x : y;
+        if (hits < 16.0) v = std::max(v, mu * mu * (1.0 - p) / p);
+      }
+      const kernel_state& ks = kernels_[detector_slots_ + pix];
+      const kernel_bias_model bm = bias_model(ks, ks.s > 0.0);
+      const double bias = (bm.rho_s * ks.r2 + bm.rho_a * ks.s) * split_.mean(2 * pix);
+      v0[pix] = x + n * bias * bias;
+      vp[pix] = y;
+      a[0] += v0[pix];
+      a[1] += vp[pix];
+    }
+  }
+
+  // Weight of each pixel's merging sample against its E - 1 path-traced samples: inverse
+  // variances, from earlier passes only.
+  void update_sample_weights(int passes_done) {
+    if (!auto_ || eye_samples_ < 2 || passes_done < st_.replicates) return;
+    std::vector<double> v0, vp;
+    double a[2];
+    sample_variances(passes_done, v0, vp, a);
+    for (size_t pix = 0; pix < v0.size(); ++pix) {
+      const double vpath = vp[pix] / double(eye_samples_ - 1);
+      const double w = v0[pix] + vpath > 0.0 ? vpath / (v0[pix] + vpath) : 1.0 / double(eye_samples_);
+      sample_weight_[pix] = std::clamp(w, 0.0, 1.0);
+    }
+  }
+
   // auto without a given pass size: after every round the ray segments of a pass are split
-  // between photons and eye samples by the two sides' efficiencies (precision per segment) on
-  // the paths both can find: 1 / (sum of variances x segments) for the eye continuation per
-  // sample and for the merge per pass. The more efficient side gets most of the work, but
-  // photons keep at least the share of the light only they find (point sources, diffuse
-  // vertices, detector histograms). Eye samples first (1 to 64 per pixel and pass), then
-  // photons (256 to 256 times the first pass), at most 4x either way a round (pass by pass in
-  // the first round). Segment counts, not seconds: the run stays a function of the seed.
-  void adapt_photon_count(int passes_done, double photon_segments, double eye_segments) {
+  // between merging (the photons and each pixel's merging sample) and path-traced samples by
+  // their measured efficiency, precision per segment: 1 / (sum of pixel variances x segments).
+  // The more efficient side gets most of the work, but merging keeps at least the share of the
+  // light only photons find (point and beam sources through specular chains, detector
+  // histograms). Path samples first (1 to 63 per pixel and pass), then photons (256 to 256
+  // times the first pass), at most 4x either way a round (64x in the first round). Segment
+  // counts, not seconds: the run stays a function of the seed.
+  void adapt_photon_count(int passes_done, double photon_segments, double merge_eye_segments,
+                          double path_segments) {
     const int R = st_.replicates;
-    // Until the first round has measured both sides: an even split of the work, pass by pass.
-    const bool early = passes_done < R;
-    if (!early && passes_done % R != 0) return;
+    // The first two rounds: variance estimates from fewer than 16 passes miss the rare large
+    // contributions of starved kernels and make merging look better than it is.
+    const bool early = passes_done < 2 * R;
+    if (passes_done >= R && passes_done % R != 0) return;
     double light = 0.0, only = 0.0;
     for (size_t i = 0; i + 1 < light_.size(); i += 2) light += light_[i], only += light_[i + 1];
     std::fill(light_.begin(), light_.end(), 0.0);
-    double need = light > 0.0 ? std::clamp(only / light, 0.0, 1.0) : (s_.cameras().empty() ? 0.0 : 1.0);
+    double need = light > 0.0 ? std::clamp(only / light, 0.0, 1.0) : 0.0;
     for (size_t d = 0; d < s_.detectors().size(); ++d) {
       const size_t first = layout_.detector_offset(d), cells = size_t(s_.detectors()[d].cell_count());
       double w = 0.0;
       for (size_t q = first; q < first + cells; ++q) w += cell_weight_[q];
       need = std::max(need, w / double(cells));
     }
-    const double per_sample = eye_segments / double(eye_samples_);
-    if (!(photon_segments > 0.0) || !(per_sample > 0.0)) return;
-    double target = need;
-    if (early) {
-      // Before the sides' efficiencies are known: photons get what the light only they find
-      // needs, at least 5 %, and the eye samples the rest (cheap, and each pixel's own).
-      target = std::max(need, 0.05);
-    } else if (efficiency_[0] > 0.0 && efficiency_[1] > 0.0) {
-      const double rho = (efficiency_[0] * per_sample) / (efficiency_[1] * photon_segments);
-      target = std::max(need, std::clamp(rho * rho / (1.0 + rho * rho), 0.05, 0.95));
-    } else if (efficiency_[1] > 0.0 || !(efficiency_[0] > 0.0)) {
-      target = std::max(need, 0.5);
+    const bool cameras = !s_.cameras().empty();
+    const double paths = double(std::max(1, eye_samples_ - 1));
+    const double merging = photon_segments + merge_eye_segments;
+    const double per_path = cameras ? path_segments / paths : 0.0;
+    if (!(merging > 0.0)) return;
+    if (!cameras) return;  // detectors alone: the pass size stays
+    if (!(per_path > 0.0)) return;
+    double target = std::max(need, 0.05);
+    if (!early) {
+      std::vector<double> v0, vp;
+      double a[2];
+      sample_variances(passes_done, v0, vp, a);
+      if (a[0] > 0.0 && a[1] > 0.0) {
+        const double rho = (a[1] * per_path) / (a[0] * merging);  // efficiency of merging / paths
+        target = std::max(need, std::clamp(rho / (1.0 + rho), 0.02, 0.98));
+      }
     }
+    // Damped: the geometric mean with the last round's target (early variance estimates are
+    // noisy; a wrong turn costs a whole round).
+    if (!early && last_target_ > 0.0) target = std::sqrt(target * last_target_);
     target = std::clamp(target, 0.02, 0.98);
-    // Scale photons / (E x eye work) by f: eye samples first, then the photon count.
-    // The first passes move straight to the split (their samples count little anyway); later
-    // rounds by at most 4x.
+    last_target_ = target;
     const double step = early ? 64.0 : 4.0;
-    double f = std::clamp((target / (1.0 - target)) / (photon_segments / (double(eye_samples_) * per_sample)),
-                          1.0 / step, step);
-    const int E = std::clamp(int(std::lround(double(eye_samples_) / f)), 1, s_.cameras().empty() ? 1 : 64);
-    f *= double(E) / double(eye_samples_);
+    double f = std::clamp((target / (1.0 - target)) / (merging / (paths * per_path)), 1.0 / step, step);
+    // Path samples first, then photons; a pass stays under about 4 million segments (a fraction
+    // of a second), so time limits and interrupts keep their precision.
+    const int most = std::clamp(int(4e6 / per_path), 1, 63);
+    const int E = 1 + std::clamp(int(std::lround(paths / f)), 1, most);
+    f *= double(E - 1) / paths;
     eye_samples_ = E;
     const double lo = 256.0, hi = 256.0 * double(photons_);
     pass_photons_ = uint64_t(std::clamp(double(pass_photons_) * f, lo, hi));
@@ -748,12 +821,15 @@ class merging_integrator final : public integrator {
     w.f64s(technique_.state());
     w.f64s(cell_hist_.state());
     w.f64s(cell_path_.state());
+    w.f64s(split_.state());
     for (const std::vector<double>* v : {&odds_, &hits_, &init_kernel_, &cell_weight_, &path_on_,
-                                         &light_, &efficiency_, &cell_hits_})
+                                         &light_, &cell_hits_, &split_hits_,
+                                         &sample_weight_})
       w.f64s(*v);
     w.u64(eye_segments_);
     w.u64(pass_photons_);
     w.u64(uint64_t(eye_samples_));
+    w.f64(last_target_);
     w.f64s(eye_index_);
     trace_result t = photons_so_far(local);
     t.photons_requested = st_.passes > 0 && !adapt_photons_ ? uint64_t(st_.passes) * photons_ : t.ledger.emitted;
@@ -772,9 +848,12 @@ class merging_integrator final : public integrator {
   uint64_t pass_photons_ = 0;  // photons of the coming pass
   bool adapt_photons_ = false;
   int eye_samples_ = 1;            // auto: eye samples per camera pixel and pass
+  double last_target_ = 0.0;       // auto: the last round's share of merging work
   std::vector<double> eye_index_;  // per replicate: eye samples of its sequences used so far
   std::vector<double> light_;       // auto, per pixel this round: light, and what only photons find
-  std::vector<double> efficiency_;  // auto: image-level variance sums of the eye and merge sides
+  replicate_stats split_;           // auto, per pixel: the merging sample (less `only`), path samples
+  std::vector<double> split_hits_;  // auto, per pixel: passes in which each found light
+  std::vector<double> sample_weight_;  // auto, per pixel: weight of the merging sample (< 0: 1/E)
   double diag_ = 1.0, r0_ = 1.0;
   // Eye slots: sppm detector visible points, then camera pixels.
   size_t detector_slots_ = 0, slots_ = 0;
