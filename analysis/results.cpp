@@ -128,7 +128,7 @@ run_report reduce_run(const run_record& r) {
   const photon_ledger& L = t.ledger;
   const double w = t.photon_flux_lm;
   using nlohmann::json;
-  const bool forward = r.out.method == solver_method::forward;
+  const bool forward = r.out.method == solver_method::forward;  // analysis reduces the counts
   const double z = normal_quantile(0.5 + 0.5 * r.confidence);
 
   json absorbed_by = json::object();

@@ -101,25 +101,28 @@ void read_solver(const spec_node& root, const std::shared_ptr<spec_context>& ctx
     size_t eye_points = 0;
     for (const auto& c : scn.cameras()) eye_points += size_t(c.pixel_count());
     for (const auto& det : scn.detectors()) eye_points += size_t(det.cell_count());
-    uint64_t fallback = s.pass_photons(eye_points);
+    // auto without a photon budget: the program picks and adapts the pass size (0).
+    const bool automatic = s.method == solver_method::automatic && photons == 0;
+    uint64_t fallback = automatic ? 0 : s.pass_photons(eye_points);
     if (s.passes > 0 && photons > 0) fallback = (photons + uint64_t(s.passes) - 1) / uint64_t(s.passes);
-    else if (s.passes > 0 && !limited) fallback = (s.photons + uint64_t(s.passes) - 1) / uint64_t(s.passes);
-    s.photons_per_pass =
-        uint64_t(solver.integer_in("photons_per_pass", int64_t(fallback), 1, 1'000'000'000'000));
+    else if (s.passes > 0 && !limited && !automatic)
+      fallback = (s.photons + uint64_t(s.passes) - 1) / uint64_t(s.passes);
+    s.photons_per_pass = uint64_t(solver.integer_in("photons_per_pass", int64_t(fallback),
+                                                    automatic ? 0 : 1, 1'000'000'000'000));
     // Both may be given when they agree (as in a resolved spec written by a run).
     if (photons > 0 && solver.has("photons_per_pass") && s.passes > 0 &&
         s.photons_per_pass * uint64_t(s.passes) != photons)
       solver.fail_key("photons_per_pass", "photons must equal passes x photons_per_pass (" +
                                               std::to_string(s.photons_per_pass * uint64_t(s.passes)) +
                                               "), or give only one of them");
-    if (s.passes == 0 && photons > 0) {
+    if (s.passes == 0 && photons > 0 && s.photons_per_pass > 0) {
       s.passes = int(std::min<uint64_t>(1'000'000, (photons + s.photons_per_pass - 1) / s.photons_per_pass));
       solver.record("passes", s.passes);
     }
     s.photons = uint64_t(s.passes) * s.photons_per_pass;
     solver.record("photons", s.photons);
   }
-  if (!path && s.photons > 0 && uint64_t(s.batches) > s.photons)
+  if (!path && s.photons > 0 && uint64_t(s.batches) > s.photons && s.photons_per_pass != 0)
     solver.fail_key("batches", "must not exceed the photon count (" + std::to_string(s.photons) + ")");
   if (only("kernel_schedule", merging, "an sppm/auto")) {
     const std::string k = solver.string("kernel_schedule", "adaptive");
