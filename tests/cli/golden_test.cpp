@@ -60,7 +60,10 @@ void check_example(const std::string& example) {
   const auto now = summary_numbers(json::parse(in));
   const fs::path golden = fs::path(LIGHTGUIDE_GOLDEN) / (example + ".csv");
 
-  if (std::getenv("LIGHTGUIDE_UPDATE_GOLDEN")) {
+  // Only "1" rewrites: an inherited LIGHTGUIDE_UPDATE_GOLDEN=0 (or any other value) must never
+  // turn the comparison into a silent rewrite.
+  const char* update = std::getenv("LIGHTGUIDE_UPDATE_GOLDEN");
+  if (update && std::string(update) == "1") {
     std::ostringstream o;
     o.precision(10);
     o << "# lightguide golden summary of examples/" << example << ".json at --photons " << photons

@@ -99,17 +99,33 @@ TEST(determinism, different_seeds_give_different_counts) {
 TEST(determinism, cancellation_stops_early_and_still_closes) {
   scene s;
   build(s);
-  std::atomic<bool> cancel{true};
+  // Cancelled mid-run (at the first progress report, after some photons are done), not before the
+  // first photon: a ledger of 0 = 0 would close trivially.
+  std::atomic<bool> cancel{false};
   trace_settings st;
-  st.photons = 10'000'000;
+  st.photons = 200'000'000;
+  st.threads = 2;
   st.cancel = &cancel;
+  uint64_t seen = 0;
+  st.progress = [&](uint64_t done, uint64_t) {
+    if (done > 0 && !cancel) seen = done, cancel = true;
+  };
   const trace_result r = trace_photons(s, st);
   EXPECT_FALSE(r.complete);
-  EXPECT_LT(r.ledger.emitted, st.photons);
+  ASSERT_GT(seen, 0u) << "no progress report before the end";
+  EXPECT_GE(r.ledger.emitted, seen);
+  EXPECT_LT(r.ledger.emitted, st.photons / 10) << "did not stop promptly";
   EXPECT_TRUE(r.ledger.closes());
-  if (r.ledger.emitted > 0) {
-    EXPECT_DOUBLE_EQ(r.photon_flux_lm, s.total_flux_lm() / r.ledger.emitted);
-  }
+  EXPECT_GT(r.ledger.detected, 0u);
+  EXPECT_GT(r.ledger.escaped, 0u);
+  uint64_t in_detectors = 0;
+  for (const auto& d : r.detectors) in_detectors += d.total();
+  EXPECT_GT(in_detectors, 0u);
+  // The flux per photon refers to the photons actually traced, so a partial run is unbiased.
+  EXPECT_DOUBLE_EQ(r.photon_flux_lm, s.total_flux_lm() / double(r.ledger.emitted));
+  uint64_t in_batches = 0;
+  for (uint64_t b : r.batch_photons) in_batches += b;
+  EXPECT_EQ(in_batches, r.ledger.emitted);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <numeric>
+#include <random>
 #include <set>
 
 #include "core/integrator.h"
@@ -54,19 +55,31 @@ void expect_pixels(const image_estimate& img, const std::vector<double>& expecte
   for (bool u : use) m += u;
   ASSERT_GT(m, 0);
   const double bound = t_bound(m, replicates);
-  double worst = 0.0, rel = 0.0, rel_var = 0.0;
+  double worst = 0.0, rel = 0.0;
   for (size_t k = 0; k < img.pixels.size(); ++k) {
     if (!use[k]) continue;
     const double v = img.pixels[k].value, err = img.pixels[k].stderr_;
     rel += (v / expected[k] - 1.0) / m;
-    rel_var += std::pow(err / expected[k], 2) / (double(m) * m);
     const double z = (v - expected[k]) / std::max(err, 1e-12 * expected[k]);
     worst = std::max(worst, std::abs(z));
     EXPECT_LE(std::abs(z), bound) << what << " pixel " << k << ": " << v << " vs "
                                   << expected[k] << " +- " << err;
   }
   std::printf("  %s: %d pixels, worst deviation %.2f sigma (bound %.2f), mean relative "
-              "deviation %+.4f +- %.4f\n", what.c_str(), m, worst, bound, rel, std::sqrt(rel_var));
+              "deviation %+.4f\n", what.c_str(), m, worst, bound, rel);
+  if (m != int(img.pixels.size())) return;
+  // The scale: the image mean against the exact mean, with the error of the mean from the
+  // spread of independent replicates (it keeps the correlation of pixels that share photons;
+  // each pixel's own spread grows with an overestimate and cannot pin the scale).
+  double exact = 0.0;
+  for (double e : expected) exact += e / double(expected.size());
+  const double tol = t_bound(1, replicates) * img.mean.stderr_ + std::abs(img.mean.bias);
+  std::printf("  %s: image mean %.5g vs exact %.5g (%+.2f%%, tolerance %.2f%%: stderr %.2f%%, "
+              "bias %+.2f%%, %d replicates)\n", what.c_str(), img.mean.value, exact,
+              100.0 * (img.mean.value / exact - 1.0), 100.0 * tol / exact,
+              100.0 * img.mean.stderr_ / exact, 100.0 * img.mean.bias / exact, replicates);
+  EXPECT_LE(tol, 0.08 * exact) << what << ": too noisy to pin the scale";
+  EXPECT_NEAR(img.mean.value, exact, tol) << what;
 }
 
 // --- Direct view and a plane mirror -----------------------------------------------------------
@@ -83,18 +96,25 @@ TEST(sppm, camera_sees_lambertian_emitter_as_m_over_pi) {
 }
 
 TEST(sppm, plane_mirror_seen_through_the_cone_estimator_gives_r_m_over_pi) {
-  // Emitter facing down at z = 100, mirror at z = 0, camera between them looking down. With
-  // D = 1 every eye path ends at the mirror, so only cone gathering sees the emitter.
+  // Emitter facing down at z = 100, mirror at z = 0, camera between them looking down at 30 deg
+  // incidence. With D = 1 every eye path ends at the mirror, so only cone gathering sees the
+  // emitter. The radiance is uniform over every kernel, so wide, slowly shrinking kernels are
+  // unbiased and quiet: the image mean pins the estimator's scale, including the projected
+  // solid angle pi sin^2 cos(theta_s) of an oblique cone.
   scene s;
-  const double flux = 1000.0, side = 400.0, R = 0.9;
+  const double flux = 1000.0, side = 600.0, R = 0.9;
   const int mirror = s.add_material("mirror", make_mirror(R, 0.0));
   add_open_surface(s, "mirror", make_rectangle(vec3::Zero(), vec3::UnitZ(), vec3::UnitY(), 600, 600),
                    mirror);
   s.add_source(make_lambertian_rect(flux, {0, 0, 100}, -vec3::UnitZ(), vec3::UnitY(), side, side));
-  s.add_camera(make_camera({0, 0, 50}, vec3::Zero(), vec3::UnitY(), 20.0, 6, 6));
+  s.add_camera(make_camera({0, -50.0 * std::tan(pi / 6.0), 50}, vec3::Zero(), vec3::UnitZ(), 20.0, 6, 6));
   s.commit();
-  solver_settings st = base_settings(24, 40000);
+  solver_settings st = base_settings(32, 400000);
   st.max_specular_depth = 1;
+  st.replicates = 16;
+  st.initial_radius_mm = 20.0;
+  st.initial_cone_deg = 20.0;
+  st.alpha = st.alpha_cone = 0.98;
   const solver_output r = run_solver(s, st);
   const double m_over_pi = flux / (side * side * 1e-6) / pi;
   const size_t n = r.cameras[0].pixels.size();
@@ -222,7 +242,20 @@ TEST(sppm, square_mirror_tube_pixels_see_r_to_the_n) {
   double exact_lost = 0.0;
   for (size_t k = 0; k < expected.size(); ++k) exact_lost += expected[k] - expected_off[k];
   std::printf("  exact share of the image carried by paths with n >= D: %.3f\n", exact_lost / sum_exp);
-  EXPECT_GT(lost, 0.0);  // per-pixel exactness of the loss is checked above
+  // Over the clean pixels the share lost is exactly that of the paths with n >= D: the image
+  // without cones is exact there (checked above), so the deviation is the cone image's, whose
+  // relative error the image mean's replicate spread and bias bound.
+  double on_clean = 0.0, off_clean = 0.0, exp_clean = 0.0, exp_off_clean = 0.0;
+  for (size_t k = 0; k < expected.size(); ++k)
+    if (clean[k]) {
+      on_clean += on.cameras[0].pixels[k].value, off_clean += off.cameras[0].pixels[k].value;
+      exp_clean += expected[k], exp_off_clean += expected_off[k];
+    }
+  const estimate& mean_on = on.cameras[0].mean;
+  const double tol = (t_bound(1, st.replicates) * mean_on.stderr_ + std::abs(mean_on.bias)) / mean_on.value;
+  std::printf("  clean pixels: %.4f of the light lost without cones, exact %.4f (tolerance %.4f)\n",
+              1.0 - off_clean / on_clean, 1.0 - exp_off_clean / exp_clean, tol);
+  EXPECT_NEAR(1.0 - off_clean / on_clean, 1.0 - exp_off_clean / exp_clean, tol);
 }
 
 // --- Closed furnaces ----------------------------------------------------------------------------
@@ -234,13 +267,13 @@ struct furnace {
 
 // Sphere of radius 100 mm emitting `flux` inward with the given wall material; camera at the
 // centre. In any closed cavity with uniform emission and uniform walls the radiance is uniform.
-void make_furnace(furnace& f, std::unique_ptr<material> wall, double flux) {
+void make_furnace(furnace& f, std::unique_ptr<material> wall, double flux, int pixels = 6) {
   const int m = f.s.add_material("wall", std::move(wall));
   triangle_mesh sphere = make_sphere(vec3::Zero(), 100.0, 48);
   const double area = surface_area(sphere);
   const int obj = add_open_surface(f.s, "sphere", std::move(sphere), m);
   f.s.add_surface_emitter(obj, -1, false, flux);  // outward winding: back = inside
-  f.s.add_camera(make_camera(vec3::Zero(), {1, 0.3, 0.2}, vec3::UnitZ(), 60.0, 6, 6));
+  f.s.add_camera(make_camera(vec3::Zero(), {1, 0.3, 0.2}, vec3::UnitZ(), 60.0, pixels, pixels));
   f.s.commit();
   f.m_over_pi = flux / (area * 1e-6) / pi;
 }
@@ -249,7 +282,8 @@ TEST(sppm, diffuse_furnace_gives_le_over_one_minus_albedo) {
   const double a = 0.5;
   furnace f;
   make_furnace(f, make_lambertian(a), 100.0);
-  const solver_settings st = base_settings(16, 50000);
+  solver_settings st = base_settings(16, 50000);
+  st.replicates = 16;
   const solver_output r = run_solver(f.s, st);
   const size_t n = r.cameras[0].pixels.size();
   expect_pixels(r.cameras[0], std::vector<double>(n, f.m_over_pi / (1.0 - a)),
@@ -261,6 +295,7 @@ TEST(sppm, mirror_furnace_gives_le_over_one_minus_r) {
   furnace f;
   make_furnace(f, make_mirror(R, 0.0), 100.0);
   solver_settings st = base_settings(16, 50000);
+  st.replicates = 16;
   st.max_specular_depth = 4;  // eye paths would make about 1/(1-R) = 5 bounces
   const solver_output r = run_solver(f.s, st);
   const size_t n = r.cameras[0].pixels.size();
@@ -270,12 +305,36 @@ TEST(sppm, mirror_furnace_gives_le_over_one_minus_r) {
 
 // --- Convergence rates ------------------------------------------------------------------------
 
-// Log-log slope of RMSE against passes over several seeds, with its standard error from the
-// spread of the per-seed slopes.
-void convergence_slope(furnace& f, double exact, solver_settings st, double expected_slope,
-                       const char* what) {
+// The RMSE slope the classic rule gives an unbiased (uniform) furnace over these passes: the
+// mean of P passes has variance sum_p 1 / m_p / P^2, with m_p photons in pass p's kernel
+// (m_p proportional to its measure, which shrinks by the rule): -alpha / 2 asymptotically.
+double predicted_slope(double alpha, const std::vector<int>& passes) {
+  std::vector<double> x, y;
+  for (int P : passes) {
+    double f = 1.0, n = 0.0, var = 0.0;
+    for (int p = 0; p < P; ++p) {
+      const double m = f;  // photons in the kernel, relative to the first pass
+      var += 1.0 / m;
+      f *= (n + alpha * m) / (n + m);
+      n += alpha * m;
+    }
+    x.push_back(std::log(double(P)));
+    y.push_back(0.5 * std::log(var / (double(P) * P)));
+  }
+  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / double(x.size());
+  const double my = std::accumulate(y.begin(), y.end(), 0.0) / double(y.size());
+  double sxy = 0.0, sxx = 0.0;
+  for (size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  return sxy / sxx;
+}
+
+// Log-log slope of RMSE against passes over independent seeds, against the rule's prediction,
+// with its standard error from the spread of the per-seed slopes. The bound separates the
+// exponents: -1/3 (alpha 2/3), -1/4 (alpha 1/2) and -1/2 (kernels that never shrink).
+void convergence_slope(furnace& f, double exact, solver_settings st, double alpha, const char* what) {
   const std::vector<int> passes = {8, 16, 32, 64, 128};
-  const int seeds = 6;
+  const int seeds = 16;
+  const double expected_slope = predicted_slope(alpha, passes);
   std::vector<double> slopes;
   std::vector<double> pooled(passes.size(), 0.0);
   for (int seed = 0; seed < seeds; ++seed) {
@@ -301,30 +360,93 @@ void convergence_slope(furnace& f, double exact, solver_settings st, double expe
   double var = 0.0;
   for (double s : slopes) var += (s - mean) * (s - mean);
   const double se = std::sqrt(var / (seeds - 1) / seeds);
-  std::printf("  %s: RMSE slope %.3f +- %.3f (expected %.3f); RMSE", what, mean, se, expected_slope);
+  const double tol = t_bound(1, seeds) * se;
+  std::printf("  %s: RMSE slope %.3f +- %.3f (rule %.3f, tolerance %.3f); RMSE", what, mean, se,
+              expected_slope, tol);
   for (size_t i = 0; i < passes.size(); ++i) std::printf(" %d:%.4g", passes[i], std::sqrt(pooled[i]) / exact);
   std::printf(" (relative)\n");
   ::testing::Test::RecordProperty(std::string(what) + "_slope", std::to_string(mean));
-  // The asymptotic rate holds once kernels have shrunk for a few passes: allow the per-seed
-  // spread (t bound, 5 dof) plus 0.05 for the pre-asymptotic passes included in the fit.
-  EXPECT_NEAR(mean, expected_slope, t_bound(1, seeds) * se + 0.05) << what;
+  EXPECT_LT(tol, 0.06) << what << ": too few seeds to tell the exponents apart";
+  EXPECT_NEAR(mean, expected_slope, tol) << what;
 }
 
 TEST(sppm, surface_kernel_rmse_falls_as_passes_to_minus_one_third) {
   const double a = 0.5;
   furnace f;
-  make_furnace(f, make_lambertian(a), 100.0);
+  make_furnace(f, make_lambertian(a), 100.0, 12);  // pixels apart by more than a kernel
   solver_settings st = base_settings(8, 2000);
-  convergence_slope(f, f.m_over_pi / (1.0 - a), st, -1.0 / 3.0, "surface");
+  // A kernel well inside the sphere's facets, so its measure follows the rule from the start.
+  st.initial_radius_mm = 3.0;
+  convergence_slope(f, f.m_over_pi / (1.0 - a), st, st.alpha, "surface");
 }
 
 TEST(sppm, cone_kernel_rmse_falls_as_passes_to_minus_one_quarter) {
   const double R = 0.5;
   furnace f;
-  make_furnace(f, make_mirror(R, 0.0), 100.0);
+  make_furnace(f, make_mirror(R, 0.0), 100.0, 12);
   solver_settings st = base_settings(8, 2000);
   st.max_specular_depth = 1;
-  convergence_slope(f, f.m_over_pi / (1.0 - R), st, -0.25, "cone");
+  st.initial_radius_mm = 6.0;  // a cone keeps a quarter of the photons: 4x the disc
+  st.initial_cone_deg = 30.0;
+  convergence_slope(f, f.m_over_pi / (1.0 - R), st, st.alpha_cone, "cone");
+}
+
+// --- The classic shrink rule -----------------------------------------------------------------
+
+// Median over pixels of r_P^2 / r_0^2 (or its cone measure r^2 s) after P passes of the progressive
+// rule r^2 <- r^2 (N + a M) / (N + M), N <- N + a M, simulated with Poisson counts M of mean
+// m1 (r / r0)^2 per pass: the reference and its spread for one pixel.
+std::pair<double, double> simulated_shrink(double m1, double alpha, int passes, bool cone) {
+  std::mt19937_64 rng(test::test_seed());
+  std::vector<double> out;
+  for (int run = 0; run < 400; ++run) {
+    double f = 1.0, n = 0.0;
+    for (int p = 0; p < passes; ++p) {
+      const double mean = m1 * f;  // photons in the kernel scale with its measure
+      const double m = double(std::poisson_distribution<int>(mean)(rng));
+      if (m <= 0.0) continue;
+      f *= (n + alpha * m) / (n + m);
+      n += alpha * m;
+    }
+    out.push_back(f);
+  }
+  const double mu = std::accumulate(out.begin(), out.end(), 0.0) / double(out.size());
+  double var = 0.0;
+  for (double v : out) var += (v - mu) * (v - mu) / double(out.size() - 1);
+  return {mu, std::sqrt(var)};
+}
+
+TEST(sppm, classic_kernels_shrink_by_the_progressive_rule) {
+  // Surface kernels in a diffuse furnace (r^2 shrinks by f), cone kernels in a mirror furnace
+  // (r^2 and sin^2 each by sqrt f, their product by f): the measures after P passes against the
+  // rule simulated with the expected photon counts. alpha = 1 would never shrink (ratio 1);
+  // the ratios for alpha 2/3 and 1/2 at 48 passes are 0.19 and 0.07.
+  const int passes = 48;
+  const uint64_t photons = 20000;
+  for (const bool cone : {false, true}) {
+    const double alpha = cone ? 0.5 : 2.0 / 3.0, albedo = 0.5;
+    furnace f;
+    make_furnace(f, cone ? make_mirror(albedo, 0.0) : make_lambertian(albedo), 100.0);
+    solver_settings st = base_settings(passes, photons);
+    st.initial_radius_mm = 30.0;
+    st.initial_cone_deg = 30.0;
+    if (cone) st.max_specular_depth = 1;
+    const solver_output r = run_solver(f.s, st);
+    // Expected photons in the first kernel: the walls see 1 / (1 - albedo) hits per photon,
+    // uniformly; a cone keeps the share pi sin^2 / pi of a cosine-distributed arrival.
+    const double sphere = 4.0 * pi * 100.0 * 100.0;
+    double m1 = double(photons) / (1.0 - albedo) * pi * 30.0 * 30.0 / sphere;
+    if (cone) m1 *= std::pow(std::sin(deg_to_rad(30.0)), 2);
+    const auto [want, spread] = simulated_shrink(m1, alpha, passes, cone);
+    const double r2_ratio = std::pow(r.final_radius_mm / r.initial_radius_mm, 2);
+    double measure = r2_ratio;
+    if (cone) measure *= std::pow(std::sin(deg_to_rad(r.final_cone_deg)) / std::sin(deg_to_rad(r.initial_cone_deg)), 2);
+    std::printf("  %s: r^2%s ratio after %d passes %.4f, rule %.4f +- %.4f (m1 %.0f photons)\n",
+                cone ? "cone" : "surface", cone ? " sin^2" : "", passes, measure, want, spread, m1);
+    // A pixel's ratio against the simulated one's spread (the median over pixels spreads less).
+    EXPECT_NEAR(measure, want, test::z_bound(2) * spread + 1e-3 * want) << (cone ? "cone" : "surface");
+    if (cone) EXPECT_NEAR(r2_ratio, std::sqrt(want), test::z_bound(2) * spread + 1e-3) << "even split";
+  }
 }
 
 // --- Detectors: SPPM irradiance against the histogram of the same photons -------------------

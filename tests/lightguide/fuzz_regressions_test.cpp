@@ -25,7 +25,9 @@ std::vector<fs::path> inputs(const char* kind) {
 }
 
 TEST(fuzz_regressions, specs_load_or_fail_cleanly) {
-  for (const fs::path& p : inputs("spec")) {
+  const auto files = inputs("spec");
+  ASSERT_GE(files.size(), 5u) << "the spec regression inputs are missing";
+  for (const fs::path& p : files) {
     SCOPED_TRACE(p.filename().string());
     std::ifstream in(p, std::ios::binary);
     std::ostringstream text;
@@ -42,7 +44,7 @@ TEST(fuzz_regressions, specs_load_or_fail_cleanly) {
 
 void check_meshes(const char* kind) {
   const auto files = inputs(kind);
-  EXPECT_FALSE(files.empty());
+  ASSERT_GE(files.size(), 2u) << "the " << kind << " regression inputs are missing";
   for (const fs::path& p : files) {
     SCOPED_TRACE(p.filename().string());
     try {

@@ -1,0 +1,197 @@
+#!/usr/bin/env python3
+"""Mutation check: does the test suite reject small, deliberate bugs?
+
+Each mutant of the list (default tests/mutants.tsv) replaces one exact piece of source text. The
+check copies the working tree into a scratch folder (the tree itself is never modified, so an
+interrupted check leaves nothing behind), builds it once, runs the tests each mutant names on the
+unmutated build (they must pass, or nothing could be "killed"), then for every mutant applies it,
+rebuilds incrementally, runs those tests and restores the file.
+
+  KILLED           a named test failed (or timed out)
+  SURVIVED         every named test passed: the suite cannot tell this bug from the program
+  NOT APPLICABLE   the text is not found exactly once, the file is missing, no test matches the
+                   regex, or the mutant does not compile (a stale list entry, not a kill)
+
+Exit 0 only when every mutant is killed; 1 when one survived or is not applicable; 2 on a usage
+error or a failing baseline.
+
+List format, one mutant per line, tab-separated, '#' starts a comment line:
+  name <TAB> file <TAB> exact text <TAB> replacement <TAB> ctest regex of the tests that should kill it
+In the text and replacement, '\\t' and '\\n' stand for a tab and a newline, '\\\\' for a backslash.
+"""
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+class Mutant:
+    def __init__(self, line_no, fields):
+        self.line_no = line_no
+        self.name, self.file, text, repl, self.tests = fields
+        self.text = unescape(text)
+        self.replacement = unescape(repl)
+
+
+def unescape(s):
+    out, i = [], 0
+    while i < len(s):
+        if s[i] == '\\' and i + 1 < len(s) and s[i + 1] in 'tn\\':
+            out.append({'t': '\t', 'n': '\n', '\\': '\\'}[s[i + 1]])
+            i += 2
+        else:
+            out.append(s[i])
+            i += 1
+    return ''.join(out)
+
+
+def read_list(path):
+    mutants, names = [], set()
+    with open(path, encoding='utf-8') as f:
+        for n, raw in enumerate(f, 1):
+            line = raw.rstrip('\n')
+            if not line.strip() or line.lstrip().startswith('#'):
+                continue
+            fields = line.split('\t')
+            if len(fields) != 5 or not all(fields[i] for i in (0, 1, 2, 4)):
+                sys.exit(f'{path}:{n}: expected 5 tab-separated fields '
+                         f'(name, file, text, replacement, tests), got {len(fields)}')
+            m = Mutant(n, fields)
+            if m.name in names:
+                sys.exit(f'{path}:{n}: duplicate mutant name "{m.name}"')
+            names.add(m.name)
+            mutants.append(m)
+    if not mutants:
+        sys.exit(f'{path}: no mutants')
+    return mutants
+
+
+def run(cmd, cwd, log, timeout=None):
+    with open(log, 'ab') as out:
+        try:
+            return subprocess.run(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
+                                  timeout=timeout).returncode
+        except subprocess.TimeoutExpired:
+            return 'timeout'
+
+
+def copy_tree(src, dst):
+    skip = {'.git', 'build', 'build-asan', 'build-libfuzzer', 'build-mutants', 'build-cov'}
+    if os.path.exists(dst):
+        shutil.rmtree(dst)
+
+    def ignore(folder, names):
+        return [n for n in names if folder == src and (n in skip or n.startswith('build'))]
+    shutil.copytree(src, dst, ignore=ignore, symlinks=True)
+
+
+def count_tests(build, regex, log):
+    out = subprocess.run(['ctest', '-N', '-R', regex], cwd=build, capture_output=True, text=True)
+    with open(log, 'a') as f:
+        f.write(out.stdout)
+    for line in out.stdout.splitlines():
+        if line.startswith('Total Tests:'):
+            return int(line.split(':')[1])
+    return 0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('list', nargs='?', default=os.path.join(ROOT, 'tests', 'mutants.tsv'))
+    ap.add_argument('--list', dest='show', action='store_true', help='print the mutants and exit')
+    ap.add_argument('--only', action='append', default=[], help='run only this mutant (repeatable)')
+    ap.add_argument('--work', default=os.path.join(ROOT, 'build-mutants'),
+                    help='scratch folder (default build-mutants/)')
+    ap.add_argument('--timeout', type=int, default=900, help='seconds per test run')
+    args = ap.parse_args()
+
+    mutants = read_list(args.list)
+    if args.only:
+        unknown = set(args.only) - {m.name for m in mutants}
+        if unknown:
+            sys.exit(f'unknown mutant(s): {", ".join(sorted(unknown))}; '
+                     f'valid: {", ".join(m.name for m in mutants)}')
+        mutants = [m for m in mutants if m.name in args.only]
+    if args.show:
+        for m in mutants:
+            print(f'{m.name}\t{m.file}\t{m.text!r} -> {m.replacement!r}\t[{m.tests}]')
+        print(f'{len(mutants)} mutants')
+        return 0
+
+    src = os.path.join(args.work, 'src')
+    build = os.path.join(args.work, 'build')
+    log = os.path.join(args.work, 'mutation-check.log')
+    os.makedirs(args.work, exist_ok=True)
+    open(log, 'w').close()
+    print(f'copying the tree to {src}; log in {log}', flush=True)
+    copy_tree(ROOT, src)
+    jobs = str(os.cpu_count() or 2)
+    if run(['cmake', '-S', src, '-B', build, '-DCMAKE_BUILD_TYPE=Release',
+            '-DLIGHTGUIDE_BUILD_TESTS=ON', '-DLIGHTGUIDE_BUILD_BENCH=OFF'], src, log) != 0:
+        print('configure failed; see the log', file=sys.stderr)
+        return 2
+    print('building the unmutated tree', flush=True)
+    if run(['cmake', '--build', build, '-j', jobs], src, log) != 0:
+        print('the unmutated tree does not build; see the log', file=sys.stderr)
+        return 2
+
+    # Baseline: every test a mutant names must pass on the unmutated program.
+    regexes = sorted({m.tests for m in mutants})
+    combined = '|'.join(f'({r})' for r in regexes)
+    print('baseline: running the named tests on the unmutated build', flush=True)
+    rc = run(['ctest', '-R', combined, '-j', jobs, '--timeout', str(args.timeout),
+              '--output-on-failure'], build, log)
+    if rc != 0:
+        print(f'baseline failed (ctest {rc}); see {log}', file=sys.stderr)
+        return 2
+
+    results = []
+    for m in mutants:
+        t0 = time.time()
+        path = os.path.join(src, m.file)
+        verdict, why = None, ''
+        if not os.path.isfile(path):
+            verdict, why = 'NOT APPLICABLE', 'file missing'
+        else:
+            original = open(path, encoding='utf-8').read()
+            hits = original.count(m.text)
+            if hits != 1:
+                verdict, why = 'NOT APPLICABLE', f'text found {hits} times'
+            elif count_tests(build, m.tests, log) == 0:
+                verdict, why = 'NOT APPLICABLE', f'no test matches "{m.tests}"'
+        if verdict is None:
+            with open(log, 'a') as f:
+                f.write(f'\n===== mutant {m.name} =====\n')
+            try:
+                with open(path, 'w', encoding='utf-8') as f:
+                    f.write(original.replace(m.text, m.replacement, 1))
+                if run(['cmake', '--build', build, '-j', jobs], src, log) != 0:
+                    verdict, why = 'NOT APPLICABLE', 'does not compile'
+                else:
+                    rc = run(['ctest', '-R', m.tests, '-j', jobs, '--timeout', str(args.timeout)],
+                             build, log, timeout=args.timeout * 4)
+                    verdict = 'SURVIVED' if rc == 0 else 'KILLED'
+                    why = 'tests timed out' if rc == 'timeout' else ''
+            finally:
+                with open(path, 'w', encoding='utf-8') as f:
+                    f.write(original)
+        dt = time.time() - t0
+        results.append(verdict)
+        print(f'{verdict:<15} {m.name:<40} {dt:6.0f} s  {why}', flush=True)
+
+    # Leave the scratch build unmutated (the last restore may not be built yet).
+    run(['cmake', '--build', build, '-j', jobs], src, log)
+    killed = results.count('KILLED')
+    survived = results.count('SURVIVED')
+    na = results.count('NOT APPLICABLE')
+    print(f'total: {len(results)} mutants, {killed} killed, {survived} survived, '
+          f'{na} not applicable')
+    return 0 if killed == len(results) else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
