@@ -3,6 +3,7 @@
 
 #include <cstdio>
 
+#include "core/fresnel.h"
 #include "core/integrator.h"
 #include "core/shapes.h"
 #include "tests/core/solver_util.h"
@@ -54,6 +55,50 @@ TEST(path_tracer, sees_emitter_directly_and_through_a_mirror) {
   // Purely specular chains: exact, no noise.
   for (double v : test::values(r.cameras[0])) EXPECT_NEAR(v, R * m_over_pi, 1e-9 * m_over_pi);
   for (double v : test::values(r.cameras[1])) EXPECT_NEAR(v, m_over_pi, 1e-9 * m_over_pi);
+}
+
+// A camera inside a glass block (n = 1.5) looks out through its face at an emitter in air.
+// Radiance over n^2 is conserved across the interface, so inside it is n^2 T Le, plus the light
+// reflected at the face and again at the back face: n^2 Le T (1 + R^2 + R^4 + ...) =
+// n^2 Le T / (1 - R^2), with R and T = 1 - R of Fresnel at the ray's angle. Each eye path is
+// one specular chain (the reflection choices are the only noise). Every method that follows eye
+// paths through dielectrics (path; auto and sppm, whose cone vertex is the face) must agree.
+TEST(path_tracer, camera_inside_glass_sees_n_squared_t_le) {
+  const double n = 1.5, flux = 1000.0, side = 400.0;
+  for (const solver_method m : {solver_method::path, solver_method::automatic, solver_method::sppm}) {
+    scene s;
+    const int glass = s.add_material("glass", make_dielectric(n, 0.0));
+    s.add_object({"block", make_box(vec3::Zero(), vec3(100.0, 100.0, 20.0)), {glass}, glass});
+    s.add_source(make_lambertian_rect(flux, {0, 0, 60}, -vec3::UnitZ(), vec3::UnitY(), side, side));
+    s.add_camera(camera({0, 0, 0}, {0, 0, 1}, vec3::UnitY(), 10.0, 4));
+    s.commit();
+    solver_settings st = test::solver(m, 32, m == solver_method::path ? 0 : 200000);
+    st.replicates = 16;
+    st.max_specular_depth = 1;
+    if (m == solver_method::path) st.samples_per_pass = 8;
+    if (m == solver_method::sppm) {
+      // The radiance arriving at the face is uniform: wide kernels are unbiased and quiet.
+      st.schedule = kernel_schedule::classic;
+      st.initial_radius_mm = 20.0;
+      st.initial_cone_deg = 25.0;
+      st.alpha = st.alpha_cone = 0.98;
+    }
+    const solver_output r = run_solver(s, st);
+    const image_estimate& img = r.cameras[0];
+    const double le = flux / (side * side * 1e-6) / pi;
+    const luminance_camera& c = s.cameras()[0];
+    double exact = 0.0;
+    for (int k = 0; k < 16; ++k) {
+      const vec3 d = c.ray_direction(k % 4 + 0.5, k / 4 + 0.5);
+      const double R = fresnel_dielectric(std::abs(d.z()), n, 1.0);
+      exact += n * n * le * (1.0 - R) / (1.0 - R * R) / 16.0;
+    }
+    const double tol = test::t_bound(1, st.replicates) * img.mean.stderr_ + std::abs(img.mean.bias) + 1e-3 * exact;
+    std::printf("  %s: image mean %.2f vs n^2 T Le / (1 - R^2) = %.2f (tolerance %.2f: stderr %.2f, "
+                "bias %.2f)\n", method_name(m), img.mean.value, exact, tol, img.mean.stderr_, img.mean.bias);
+    EXPECT_LT(tol, 0.1 * exact) << method_name(m) << ": too noisy to pin the n^2 factor";
+    EXPECT_NEAR(img.mean.value, exact, tol) << method_name(m);
+  }
 }
 
 TEST(path_tracer, diffuse_furnace_with_next_event_estimation) {

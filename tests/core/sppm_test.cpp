@@ -449,44 +449,54 @@ TEST(sppm, classic_kernels_shrink_by_the_progressive_rule) {
   }
 }
 
-// --- Detectors: SPPM irradiance against the histogram of the same photons -------------------
+// --- Detectors: SPPM irradiance against the exact irradiance of a point source ---------------
 
-TEST(sppm, detector_irradiance_agrees_with_histogram) {
+// Solid angle of the rectangle [x0, x1] x [y0, y1] in the plane z = 0 seen from (0, 0, h).
+double rect_solid_angle(double x0, double x1, double y0, double y1, double h) {
+  const auto corner = [h](double x, double y) {
+    return std::atan(x * y / (h * std::sqrt(h * h + x * x + y * y)));
+  };
+  return corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
+}
+
+TEST(sppm, detector_irradiance_under_a_point_source_is_exact) {
+  // E averaged over a cell is I * (solid angle of the cell) / (cell area): an analytic answer
+  // for every cell, edge and corner cells included, where a kernel that is not clipped to the
+  // detector would lose up to half (three quarters) of its measure.
   scene s;
   irradiance_detector d;
   d.id = "floor";
   d.width = d.height = 400.0;
   d.nx = d.ny = 8;
   s.add_detector(d);
-  s.add_source(make_point_source(1000.0, {0, 0, 100}));
+  const double flux = 1000.0, h = 100.0, I = flux / (4.0 * pi);
+  s.add_source(make_point_source(flux, {0, 0, h}));
   s.commit();
-  const solver_settings st = base_settings(32, 50000);
+  solver_settings st = base_settings(32, 50000);
+  st.replicates = 16;
   const solver_output r = run_solver(s, st);
-  const trace_result& h = r.photons;
-  const double w = h.photon_flux_lm, lux = 1e6 / d.cell_area_mm2();
   const int cells = d.cell_count();
-  const double bound = t_bound(cells + 1, st.replicates);
-  const std::vector<double> value = test::values(r.detectors[0].cells), stderr_ = test::errors(r.detectors[0].cells);
-  double worst = 0.0;
+  const double bound = t_bound(cells + 1, st.replicates), cw = d.width / d.nx, ch = d.height / d.ny;
+  double worst = 0.0, edge_dev = 0.0, edge_exact = 0.0;
   for (int k = 0; k < cells; ++k) {
-    // Histogram cell value and its binomial error; SPPM's from the pass spread.
-    const double p = double(h.detectors[0].cell_total(k)) / double(h.ledger.emitted);
-    const double hist = p * s.total_flux_lm() * lux;
-    const double hist_err = test::binomial_sigma(p, h.ledger.emitted) * s.total_flux_lm() * lux;
-    const double err = std::hypot(hist_err, stderr_[k]);
-    const double z = (value[k] - hist) / err;
-    worst = std::max(worst, std::abs(z));
-    EXPECT_LE(std::abs(z), bound) << "cell " << k << ": sppm " << value[k]
-                                  << " histogram " << hist << " +- " << err;
+    const int i = k % d.nx, j = k / d.nx;
+    const double x0 = -0.5 * d.width + i * cw, y0 = -0.5 * d.height + j * ch;
+    const double exact = I * rect_solid_angle(x0, x0 + cw, y0, y0 + ch, h) / (cw * ch * 1e-6);
+    const estimate& e = r.detectors[0].cells.pixels[size_t(k)];
+    const double tol = bound * e.stderr_ + std::abs(e.bias);
+    worst = std::max(worst, std::abs(e.value - exact) / tol);
+    EXPECT_NEAR(e.value, exact, tol) << "cell " << k;
+    if (i == 0 || j == 0 || i == d.nx - 1 || j == d.ny - 1) edge_dev += e.value - exact, edge_exact += exact;
   }
-  const double hist_flux = double(h.detectors[0].total()) * w;
-  const estimate& flux = r.detectors[0].flux_lm;
-  const double flux_err = std::hypot(flux.stderr_,
-      test::binomial_sigma(hist_flux / s.total_flux_lm(), h.ledger.emitted) * s.total_flux_lm());
-  EXPECT_LE(std::abs(flux.value - hist_flux), bound * flux_err);
-  std::printf("  detector: worst cell %.2f sigma; flux sppm %.4f vs histogram %.4f lm\n", worst,
-              flux.value, hist_flux);
-  EXPECT_TRUE(h.ledger.closes());
+  const double exact_flux = I * rect_solid_angle(-200, 200, -200, 200, h);
+  const estimate& f = r.detectors[0].flux_lm;
+  const double ftol = test::t_bound(1, st.replicates) * f.stderr_ + std::abs(f.bias);
+  std::printf("  detector: worst cell at %.2f of its tolerance; edge cells %+.2f%%; flux %.3f vs "
+              "exact %.3f lm (tolerance %.3f)\n", worst, 100.0 * edge_dev / edge_exact, f.value,
+              exact_flux, ftol);
+  EXPECT_LT(ftol, 0.03 * exact_flux) << "too noisy to pin the flux";
+  EXPECT_NEAR(f.value, exact_flux, ftol);
+  EXPECT_TRUE(r.photons.ledger.closes());
 }
 
 TEST(sppm, results_do_not_depend_on_thread_count) {
