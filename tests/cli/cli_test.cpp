@@ -120,14 +120,18 @@ INSTANTIATE_TEST_SUITE_P(examples, example_run, ::testing::ValuesIn(examples()),
                            return n;
                          });
 
-TEST(cli, one_and_two_threads_give_identical_results) {
+TEST(cli, thread_count_does_not_change_results) {
   const fs::path spec = fs::path(LIGHTGUIDE_EXAMPLES) / "pmma_rod_led.json";
-  const fs::path a = fresh_dir("t1"), b = fresh_dir("t2");
+  const fs::path a = fresh_dir("t1");
   ASSERT_EQ(run("run " + spec.string() + " -o " + a.string() + " --photons 30000 --threads 1 -q").code, 0);
-  ASSERT_EQ(run("run " + spec.string() + " -o " + b.string() + " --photons 30000 --threads 2 -q").code, 0);
-  // Byte-identical: timings live in timing.json, not in the summary.
-  EXPECT_EQ(read_text(a / "summary.json"), read_text(b / "summary.json"));
-  EXPECT_EQ(read_text(a / "exit.csv"), read_text(b / "exit.csv"));
+  for (const char* threads : {"2", "3", "7"}) {
+    const fs::path b = fresh_dir(std::string("t") + threads);
+    ASSERT_EQ(run("run " + spec.string() + " -o " + b.string() + " --photons 30000 --threads " +
+                  threads + " -q").code, 0);
+    // Byte-identical: timings live in timing.json, not in the summary.
+    EXPECT_EQ(read_text(a / "summary.json"), read_text(b / "summary.json")) << threads << " threads";
+    EXPECT_EQ(read_text(a / "exit.csv"), read_text(b / "exit.csv")) << threads << " threads";
+  }
 }
 
 // Starts the command, sends `sig` after `delay_ms`, returns its exit status.

@@ -69,6 +69,8 @@ TEST(determinism, thread_count_and_repetition_do_not_change_results) {
   build(s);
   const uint64_t seed = test::test_seed();
   const trace_result one = run(s, 1, seed), two = run(s, 2, seed), again = run(s, 2, seed);
+  // Thread counts that do not divide the batches or the work evenly.
+  const trace_result three = run(s, 3, seed), seven = run(s, 7, seed);
   EXPECT_TRUE(one.ledger.closes());
   // Every channel is used, so the comparison is not vacuous.
   EXPECT_GT(one.ledger.detected, 0u);
@@ -77,6 +79,8 @@ TEST(determinism, thread_count_and_repetition_do_not_change_results) {
   EXPECT_GT(one.detectors[1].total(), 0u);
   expect_identical(one, two);
   expect_identical(two, again);
+  expect_identical(one, three);
+  expect_identical(one, seven);
   // Photon i goes to batch i % batches.
   for (int b = 0; b < 16; ++b) EXPECT_EQ(one.batch_photons[b], 200'003u / 16 + (b < 200'003 % 16));
 }

@@ -165,6 +165,8 @@ TEST(surface_materials, mirror_and_lambertian_reflect_their_reflectance) {
 
   const auto check = [&](const material& m, double reflectance, double diffuse_fraction) {
     int reflected = 0, diffuse = 0;
+    // The diffuse lobe is cos / pi: uniform in (cos^2 theta, azimuth).
+    test::grid_histogram lobe(16, 16);
     for (int k = 0; k < trials; ++k) {
       const scatter_result s = m.sample(it, rng);
       ASSERT_NE(s.kind, scatter_kind::transmitted);
@@ -173,6 +175,7 @@ TEST(surface_materials, mirror_and_lambertian_reflect_their_reflectance) {
       ASSERT_GT(s.dir.dot(n), 0.0);
       if (!s.specular) {
         ++diffuse;
+        lobe.add(s.dir.dot(n) * s.dir.dot(n), test::azimuth_fraction(s.dir, n));
       } else {
         ASSERT_LT((s.dir - vec3(0.6, 0.0, 0.8)).norm(), 1e-12);
       }
@@ -184,6 +187,10 @@ TEST(surface_materials, mirror_and_lambertian_reflect_their_reflectance) {
     EXPECT_LE(std::abs(double(diffuse) / trials - p_diffuse),
               z * std::max(test::binomial_sigma(p_diffuse, trials), 1.0 / trials))
         << m.to_string();
+    if (diffuse > 0) {
+      const auto r = lobe.uniform_test();
+      EXPECT_GT(r.p, test::false_alarm / 2.0) << m.to_string() << " diffuse lobe: " << r.summary;
+    }
   };
   check(*make_mirror(0.9, 0.0), 0.9, 0.0);
   check(*make_mirror(0.8, 0.25), 0.8, 0.25);

@@ -24,8 +24,11 @@ luminance_camera camera(const vec3& pos, const vec3& at, const vec3& up, double 
   return c;
 }
 
-// Each pixel within a Bonferroni bound of its replicate error.
-void expect_all(const image_estimate& img, double expected, int replicates, const char* what) {
+// Each pixel within a Bonferroni bound of its replicate error, and the image mean (path tracing
+// is unbiased) within the t bound of its replicate spread: the scale check that per-pixel bounds
+// of ~18 sigma cannot make. `max_rel` guards the power of that check.
+void expect_all(const image_estimate& img, double expected, int replicates, const char* what,
+                double max_rel = 0.03) {
   const int m = int(img.pixels.size());
   const double bound = test::t_bound(m, replicates);
   double worst = 0.0, rel = 0.0;
@@ -36,8 +39,12 @@ void expect_all(const image_estimate& img, double expected, int replicates, cons
     worst = std::max(worst, std::abs(dev));
     EXPECT_LE(std::abs(dev), bound) << what << " pixel " << k << ": " << e.value << " vs " << expected;
   }
-  std::printf("  %s: worst pixel %.2f sigma (bound %.2f), mean relative deviation %+.4f\n", what,
-              worst, bound, rel);
+  const double tol = test::t_bound(1, replicates) * img.mean.stderr_ + 1e-9 * expected;
+  std::printf("  %s: worst pixel %.2f sigma (bound %.2f); image mean %+.4f relative (tolerance %.4f)\n",
+              what, worst, bound, img.mean.value / expected - 1.0, tol / expected);
+  EXPECT_LT(tol, max_rel * expected) << what << ": too noisy to pin the scale";
+  EXPECT_NEAR(img.mean.value, expected, tol) << what;
+  EXPECT_NEAR(rel, img.mean.value / expected - 1.0, 1e-9) << "the image mean is the pixels' mean";
 }
 
 TEST(path_tracer, sees_emitter_directly_and_through_a_mirror) {
@@ -57,22 +64,24 @@ TEST(path_tracer, sees_emitter_directly_and_through_a_mirror) {
   for (double v : test::values(r.cameras[1])) EXPECT_NEAR(v, m_over_pi, 1e-9 * m_over_pi);
 }
 
-// A camera inside a glass block (n = 1.5) looks out through its face at an emitter in air.
-// Radiance over n^2 is conserved across the interface, so inside it is n^2 T Le, plus the light
-// reflected at the face and again at the back face: n^2 Le T (1 + R^2 + R^4 + ...) =
-// n^2 Le T / (1 - R^2), with R and T = 1 - R of Fresnel at the ray's angle. Each eye path is
+// A camera inside an absorbing glass block (n = 1.5, a = 0.05 / mm, faces 10 mm in front of
+// and behind it) looks out through its face at an emitter in air. Radiance over n^2 is
+// conserved across the interface, so inside it is n^2 T Le attenuated over the 10 / cos mm to
+// the face, plus the light reflected at the face and again at the back face (a further
+// 40 / cos mm each time): n^2 Le T e^(-10 a / c) / (1 - R^2 e^(-40 a / c)), with R and
+// T = 1 - R of Fresnel at the ray's angle. Each eye path is
 // one specular chain (the reflection choices are the only noise). Every method that follows eye
 // paths through dielectrics (path; auto and sppm, whose cone vertex is the face) must agree.
-TEST(path_tracer, camera_inside_glass_sees_n_squared_t_le) {
-  const double n = 1.5, flux = 1000.0, side = 400.0;
+TEST(path_tracer, camera_inside_absorbing_glass_sees_n_squared_t_le) {
+  const double n = 1.5, flux = 1000.0, side = 400.0, a = 0.05;
   for (const solver_method m : {solver_method::path, solver_method::automatic, solver_method::sppm}) {
     scene s;
-    const int glass = s.add_material("glass", make_dielectric(n, 0.0));
+    const int glass = s.add_material("glass", make_dielectric(n, a));
     s.add_object({"block", make_box(vec3::Zero(), vec3(100.0, 100.0, 20.0)), {glass}, glass});
     s.add_source(make_lambertian_rect(flux, {0, 0, 60}, -vec3::UnitZ(), vec3::UnitY(), side, side));
     s.add_camera(camera({0, 0, 0}, {0, 0, 1}, vec3::UnitY(), 10.0, 4));
     s.commit();
-    solver_settings st = test::solver(m, 32, m == solver_method::path ? 0 : 200000);
+    solver_settings st = test::solver(m, 32, m == solver_method::path ? 0 : 400000);
     st.replicates = 16;
     st.max_specular_depth = 1;
     if (m == solver_method::path) st.samples_per_pass = 8;
@@ -90,57 +99,78 @@ TEST(path_tracer, camera_inside_glass_sees_n_squared_t_le) {
     double exact = 0.0;
     for (int k = 0; k < 16; ++k) {
       const vec3 d = c.ray_direction(k % 4 + 0.5, k / 4 + 0.5);
-      const double R = fresnel_dielectric(std::abs(d.z()), n, 1.0);
-      exact += n * n * le * (1.0 - R) / (1.0 - R * R) / 16.0;
+      const double c = std::abs(d.z()), R = fresnel_dielectric(c, n, 1.0);
+      exact += n * n * le * (1.0 - R) * std::exp(-10.0 * a / c) / (1.0 - R * R * std::exp(-40.0 * a / c)) / 16.0;
     }
     const double tol = test::t_bound(1, st.replicates) * img.mean.stderr_ + std::abs(img.mean.bias) + 1e-3 * exact;
-    std::printf("  %s: image mean %.2f vs n^2 T Le / (1 - R^2) = %.2f (tolerance %.2f: stderr %.2f, "
+    std::printf("  %s: image mean %.2f vs exact %.2f (tolerance %.2f: stderr %.2f, "
                 "bias %.2f)\n", method_name(m), img.mean.value, exact, tol, img.mean.stderr_, img.mean.bias);
     EXPECT_LT(tol, 0.1 * exact) << method_name(m) << ": too noisy to pin the n^2 factor";
     EXPECT_NEAR(img.mean.value, exact, tol) << method_name(m);
   }
 }
 
-TEST(path_tracer, diffuse_furnace_with_next_event_estimation) {
-  scene s;
-  const double a = 0.6, flux = 100.0;
-  const int wall = s.add_material("wall", make_lambertian(a));
-  triangle_mesh sphere = make_sphere(vec3::Zero(), 100.0, 48);
-  const double area = surface_area(sphere);
-  const int obj = s.add_object({"sphere", sphere, {wall}, -1});
-  s.add_surface_emitter(obj, -1, false, flux);
-  s.add_camera(camera(vec3::Zero(), {1, 0.3, 0.2}, vec3::UnitZ(), 60.0, 5));
-  s.commit();
-  const int passes = 64;
-  const solver_output r = run_solver(s, settings(passes));
-  expect_all(r.cameras[0], flux / (area * 1e-6) / pi / (1.0 - a), 8, "path furnace");
+// Closed sphere with uniform emission and uniform walls: the radiance is Le / (1 - R) inside,
+// for a Lambertian wall (next-event estimation) and for a mirror that scatters part of its
+// reflection diffusely (both branches of its eye sampling).
+TEST(path_tracer, furnaces_give_le_over_one_minus_r) {
+  struct wall_case {
+    const char* what;
+    std::unique_ptr<material> (*make)();
+    double R;
+  };
+  const wall_case cases[] = {
+      {"lambertian 0.6", [] { return make_lambertian(0.6); }, 0.6},
+      {"mirror 0.7 with diffuse share 0.3", [] { return make_mirror(0.7, 0.3); }, 0.7},
+  };
+  for (const wall_case& c : cases) {
+    scene s;
+    const double flux = 100.0;
+    const int wall = s.add_material("wall", c.make());
+    triangle_mesh sphere = make_sphere(vec3::Zero(), 100.0, 48);
+    const double area = surface_area(sphere);
+    const int obj = s.add_object({"sphere", sphere, {wall}, -1});
+    s.add_surface_emitter(obj, -1, false, flux);
+    s.add_camera(camera(vec3::Zero(), {1, 0.3, 0.2}, vec3::UnitZ(), 60.0, 5));
+    s.commit();
+    solver_settings st = settings(64);
+    st.replicates = 16;
+    st.samples_per_pass = 16;
+    const solver_output r = run_solver(s, st);
+    expect_all(r.cameras[0], flux / (area * 1e-6) / pi / (1.0 - c.R), st.replicates, c.what);
+  }
 }
 
 TEST(path_tracer, irradiance_under_a_point_source) {
-  // E = I h / (h^2 + rho^2)^(3/2) at cell centres; cells are small so the cell average is the
-  // centre value to well below the error.
+  // E averaged over a cell is I * (solid angle of the cell) / (cell area), exactly. Cells reach
+  // 45 degrees off the axis, where the cosine of incidence halves the irradiance.
   scene s;
   irradiance_detector d;
   d.id = "floor";
-  d.width = d.height = 20.0;
-  d.nx = d.ny = 2;
+  d.width = d.height = 200.0;
+  d.nx = d.ny = 8;
   s.add_detector(d);
-  const double flux = 1000.0, h = 100.0;
+  const double flux = 1000.0, h = 100.0, I = flux / (4.0 * pi);
   s.add_source(make_point_source(flux, {0, 0, h}));
   s.commit();
-  const int passes = 64;
-  const solver_output r = run_solver(s, settings(passes));
-  // Every NEE sample of a point source is exact; only the cosine-sampled bounce is random, and
-  // here nothing bounces: the estimate must equal the analytic cell average up to jitter.
-  const double I = flux / (4.0 * pi);
-  double analytic = 0.0;  // cell average over a fine grid (all four cells are symmetric)
-  const int n = 200;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double x = (i + 0.5) * 10.0 / n, y = (j + 0.5) * 10.0 / n;
-      analytic += I * h / std::pow(h * h + x * x + y * y, 1.5) * 1e6 / (n * n);
-    }
-  expect_all(r.detectors[0].cells, analytic, 8, "path point source");
+  solver_settings st = settings(64);
+  st.replicates = 16;
+  const solver_output r = run_solver(s, st);
+  // Every NEE sample of a point source is exact; the only noise is the sample's position in its
+  // cell.
+  const double cw = d.width / d.nx, bound = test::t_bound(d.cell_count() + 1, st.replicates);
+  for (int k = 0; k < d.cell_count(); ++k) {
+    const double x0 = -0.5 * d.width + (k % d.nx) * cw, y0 = -0.5 * d.height + (k / d.nx) * cw;
+    const double exact = I * test::rect_solid_angle(x0, x0 + cw, y0, y0 + cw, h) / (cw * cw * 1e-6);
+    const estimate& e = r.detectors[0].cells.pixels[size_t(k)];
+    EXPECT_NEAR(e.value, exact, bound * e.stderr_ + 1e-9 * exact) << "cell " << k;
+  }
+  const double exact = I * test::rect_solid_angle(-100, 100, -100, 100, h);
+  const estimate& f = r.detectors[0].flux_lm;
+  const double tol = bound * f.stderr_ + 1e-9 * exact;
+  std::printf("  path point source: flux %.4f vs exact %.4f lm (tolerance %.4f)\n", f.value, exact, tol);
+  EXPECT_LT(tol, 0.01 * exact);
+  EXPECT_NEAR(f.value, exact, tol);
 }
 
 }  // namespace

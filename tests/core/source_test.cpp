@@ -2,6 +2,8 @@
 // where the analytic distribution is uniform (see sampling_test.cpp for the coordinates).
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "core/source.h"
 #include "tests/core/stats.h"
 
@@ -52,6 +54,42 @@ TEST(sources, lambertian_disc_is_uniform_in_area_and_cosine_in_direction) {
     joint.add(r2, c * c);  // position and direction are independent
   }
   for (const auto* h : {&pos, &dir, &joint}) {
+    const auto r = h->uniform_test();
+    EXPECT_GT(r.p, false_alarm / 3) << r.summary;
+  }
+}
+
+TEST(sources, surface_emitter_is_uniform_over_its_triangles_and_lambertian) {
+  // Two triangles of areas 1 : 3 (a unit right triangle and one three times as large, tilted),
+  // emitting on the back side: the share of each triangle is binomial, positions are uniform in
+  // barycentric coordinates and directions are cos / pi about the emitting side's normal.
+  const std::array<vec3, 3> a{vec3(0, 0, 0), vec3(1, 0, 0), vec3(0, 1, 0)};
+  const std::array<vec3, 3> b{vec3(5, 0, 0), vec3(5, 0, 1.5), vec3(5, 2, 0)};
+  const auto src = make_surface_emitter(2.0, {a, b}, false, "walls");
+  const vec3 na = -vec3::UnitZ(), nb = -(b[1] - b[0]).cross(b[2] - b[0]).normalized();
+  pcg32 rng(test::test_seed(), 0);
+  test::grid_histogram pos(grid, grid), dir(grid, grid);
+  int in_a = 0;
+  for (int i = 0; i < samples; ++i) {
+    const emission e = src->sample(rng);
+    const bool on_a = std::abs(e.position.x() - 5.0) > 1e-3;
+    in_a += on_a;
+    const auto& t = on_a ? a : b;
+    const vec3 n = on_a ? na : nb;
+    const vec3 q = e.position - t[0], e1 = t[1] - t[0], e2 = t[2] - t[0];
+    // Barycentric (u, v) of the point; (u + v, u / (u + v)) is uniform on the unit square for a
+    // uniform point: P(u + v < s) = s^2, and u / (u + v) is uniform given u + v.
+    const double d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2), det = d11 * d22 - d12 * d12;
+    const double u = (d22 * q.dot(e1) - d12 * q.dot(e2)) / det, v = (d11 * q.dot(e2) - d12 * q.dot(e1)) / det;
+    ASSERT_GE(std::min(u, v), -1e-6);
+    ASSERT_LE(u + v, 1.0 + 1e-6);
+    const double sum = std::max(u + v, 1e-300);
+    pos.add(sum * sum, u / sum);
+    const double c = e.direction.dot(n);
+    dir.add(c >= 0.0 ? c * c : -1.0, test::azimuth_fraction(e.direction, n));
+  }
+  EXPECT_LE(std::abs(double(in_a) / samples - 0.25), test::z_bound(3) * test::binomial_sigma(0.25, samples));
+  for (const auto* h : {&pos, &dir}) {
     const auto r = h->uniform_test();
     EXPECT_GT(r.p, false_alarm / 3) << r.summary;
   }

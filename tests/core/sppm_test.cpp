@@ -122,6 +122,27 @@ TEST(sppm, plane_mirror_seen_through_the_cone_estimator_gives_r_m_over_pi) {
                 st.replicates, "mirror R M/pi");
 }
 
+TEST(sppm, surface_kernels_are_clipped_to_a_narrow_strip) {
+  // A Lambertian strip 4 mm wide under a uniform collimated beam has L = rho E / pi everywhere
+  // on it. Kernels of 8 mm reach far past its sides: measured only on the strip, the estimate
+  // stays exact (measured as full discs, it would be about 2.5x low).
+  scene s;
+  const double rho = 0.5, flux = 100.0, beam = 30.0, E = flux / (pi * beam * beam * 1e-6);
+  const int white = s.add_material("white", make_lambertian(rho));
+  add_open_surface(s, "strip", make_rectangle(vec3::Zero(), vec3::UnitZ(), vec3::UnitY(), 4.0, 40.0), white);
+  s.add_source(make_collimated_disc(flux, {0, 0, 50}, -vec3::UnitZ(), beam, 0.0));
+  s.add_camera(make_camera({0, 0, 100}, vec3::Zero(), vec3::UnitY(), 1.5, 4, 4));
+  s.commit();
+  solver_settings st = base_settings(16, 200000);
+  st.replicates = 16;
+  st.initial_radius_mm = 8.0;
+  st.alpha = 0.98;
+  const solver_output r = run_solver(s, st);
+  const size_t n = r.cameras[0].pixels.size();
+  expect_pixels(r.cameras[0], std::vector<double>(n, rho * E / pi), std::vector<bool>(n, true),
+                st.replicates, "strip rho E/pi");
+}
+
 // --- Square mirror tube: each pixel sees R^n M / pi after n reflections ----------------------
 
 struct square_tube {
@@ -451,13 +472,7 @@ TEST(sppm, classic_kernels_shrink_by_the_progressive_rule) {
 
 // --- Detectors: SPPM irradiance against the exact irradiance of a point source ---------------
 
-// Solid angle of the rectangle [x0, x1] x [y0, y1] in the plane z = 0 seen from (0, 0, h).
-double rect_solid_angle(double x0, double x1, double y0, double y1, double h) {
-  const auto corner = [h](double x, double y) {
-    return std::atan(x * y / (h * std::sqrt(h * h + x * x + y * y)));
-  };
-  return corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
-}
+using test::rect_solid_angle;
 
 TEST(sppm, detector_irradiance_under_a_point_source_is_exact) {
   // E averaged over a cell is I * (solid angle of the cell) / (cell area): an analytic answer
@@ -499,6 +514,38 @@ TEST(sppm, detector_irradiance_under_a_point_source_is_exact) {
   EXPECT_TRUE(r.photons.ledger.closes());
 }
 
+TEST(sppm, detector_kernels_are_clipped_to_the_detector_edges) {
+  // A collimated beam wider than the detector lights it uniformly: E = flux / beam area in every
+  // cell. Kernels of 8 mm on 25 mm cells reach over the edges; measured only where they overlap
+  // the detector, the edge cells and the flux stay exact (unclipped, the flux would be 3.4 % low
+  // per axis).
+  scene s;
+  irradiance_detector d;
+  d.id = "floor";
+  d.width = d.height = 100.0;
+  d.nx = d.ny = 4;
+  s.add_detector(d);
+  const double flux = 100.0, beam = 75.0, E = flux / (pi * beam * beam * 1e-6);
+  s.add_source(make_collimated_disc(flux, {0, 0, 50}, -vec3::UnitZ(), beam, 0.0));
+  s.commit();
+  solver_settings st = base_settings(32, 100000);
+  st.replicates = 16;
+  st.initial_radius_mm = 8.0;
+  st.alpha = 0.98;
+  const solver_output r = run_solver(s, st);
+  const double bound = t_bound(d.cell_count() + 1, st.replicates);
+  for (int k = 0; k < d.cell_count(); ++k) {
+    const estimate& e = r.detectors[0].cells.pixels[size_t(k)];
+    EXPECT_NEAR(e.value, E, bound * e.stderr_ + std::abs(e.bias) + 1e-9 * E) << "cell " << k;
+  }
+  const estimate& f = r.detectors[0].flux_lm;
+  const double exact = E * d.width * d.height * 1e-6;
+  const double tol = bound * f.stderr_ + std::abs(f.bias) + 1e-9 * exact;
+  std::printf("  uniform beam: flux %.4f vs exact %.4f lm (tolerance %.4f)\n", f.value, exact, tol);
+  EXPECT_LT(tol, 0.01 * exact) << "too noisy to see the edges";
+  EXPECT_NEAR(f.value, exact, tol);
+}
+
 TEST(sppm, results_do_not_depend_on_thread_count) {
   furnace f;
   make_furnace(f, make_mirror(0.7, 0.2), 100.0);
@@ -506,12 +553,14 @@ TEST(sppm, results_do_not_depend_on_thread_count) {
   st.max_specular_depth = 3;
   st.threads = 1;
   const solver_output a = run_solver(f.s, st);
-  st.threads = 2;
-  const solver_output b = run_solver(f.s, st);
-  EXPECT_EQ(test::values(a.cameras[0]), test::values(b.cameras[0]));
-  EXPECT_EQ(test::errors(a.cameras[0]), test::errors(b.cameras[0]));
-  EXPECT_EQ(a.photons.ledger.emitted, b.photons.ledger.emitted);
-  EXPECT_EQ(a.photons.ledger.absorbed_surface, b.photons.ledger.absorbed_surface);
+  for (int threads : {2, 3, 7}) {
+    st.threads = threads;
+    const solver_output b = run_solver(f.s, st);
+    EXPECT_EQ(test::values(a.cameras[0]), test::values(b.cameras[0])) << threads << " threads";
+    EXPECT_EQ(test::errors(a.cameras[0]), test::errors(b.cameras[0])) << threads << " threads";
+    EXPECT_EQ(a.photons.ledger.emitted, b.photons.ledger.emitted);
+    EXPECT_EQ(a.photons.ledger.absorbed_surface, b.photons.ledger.absorbed_surface);
+  }
 }
 
 TEST(sppm, disc_rect_overlap_matches_closed_forms) {

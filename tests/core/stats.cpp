@@ -147,4 +147,12 @@ uint64_t test_seed() {
   return mix64(h);
 }
 
+
+double rect_solid_angle(double x0, double x1, double y0, double y1, double h) {
+  const auto corner = [h](double x, double y) {
+    return std::atan(x * y / (h * std::sqrt(h * h + x * x + y * y)));
+  };
+  return corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
+}
+
 }  // namespace lg::test

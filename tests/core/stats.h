@@ -52,6 +52,10 @@ struct grid_histogram {
 // Azimuth around n of a direction or offset, mapped to [0, 1).
 double azimuth_fraction(const vec3& v, const vec3& n);
 
+// Solid angle of the rectangle [x0, x1] x [y0, y1] in the plane z = 0 seen from (0, 0, h): a
+// point source of intensity I puts I times it on the rectangle (exact cell irradiance).
+double rect_solid_angle(double x0, double x1, double y0, double y1, double h);
+
 // Seed for the current test: a hash of its full name, optionally mixed with the environment
 // variable LIGHTGUIDE_TEST_SEED (to rerun the suite with other random numbers).
 uint64_t test_seed();
