@@ -16,8 +16,14 @@ Exit 0 only when every mutant is killed; 1 when one survived or is not applicabl
 error or a failing baseline.
 
 List format, one mutant per line, tab-separated, '#' starts a comment line:
-  name <TAB> file <TAB> exact text <TAB> replacement <TAB> ctest regex of the tests that should kill it
+  name <TAB> file <TAB> exact text <TAB> replacement <TAB> tests
+tests is a ctest regex of the tests that should kill the mutant, optionally preceded by the build
+targets that hold them in brackets ("[core_tests] ^sppm\."): only those are rebuilt, which makes
+a mutant of a core file cost one object and one link instead of every binary.
 In the text and replacement, '\\t' and '\\n' stand for a tab and a newline, '\\\\' for a backslash.
+
+Set MUTATION_BUILD_LOCK=FILE to take flock(1) on FILE around every build, so the check can share
+a machine with other builds without running two at once.
 """
 import argparse
 import os
@@ -32,9 +38,16 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 class Mutant:
     def __init__(self, line_no, fields):
         self.line_no = line_no
-        self.name, self.file, text, repl, self.tests = fields
+        self.name, self.file, text, repl, tests = fields
         self.text = unescape(text)
         self.replacement = unescape(repl)
+        self.targets = []
+        tests = tests.strip()
+        if tests.startswith('['):
+            close = tests.index(']')
+            self.targets = tests[1:close].split()
+            tests = tests[close + 1:].strip()
+        self.tests = tests
 
 
 def unescape(s):
@@ -68,6 +81,14 @@ def read_list(path):
     if not mutants:
         sys.exit(f'{path}: no mutants')
     return mutants
+
+
+def build_cmd(build, jobs, targets=()):
+    cmd = ['cmake', '--build', build, '-j', jobs]
+    if targets:
+        cmd += ['--target'] + list(targets)
+    lock = os.environ.get('MUTATION_BUILD_LOCK')
+    return ['flock', lock] + cmd if lock else cmd
 
 
 def run(cmd, cwd, log, timeout=None):
@@ -107,6 +128,7 @@ def main():
     ap.add_argument('--work', default=os.path.join(ROOT, 'build-mutants'),
                     help='scratch folder (default build-mutants/)')
     ap.add_argument('--timeout', type=int, default=900, help='seconds per test run')
+    ap.add_argument('--ref', help='check this git commit (e.g. HEAD) instead of the working tree')
     args = ap.parse_args()
 
     mutants = read_list(args.list)
@@ -118,7 +140,8 @@ def main():
         mutants = [m for m in mutants if m.name in args.only]
     if args.show:
         for m in mutants:
-            print(f'{m.name}\t{m.file}\t{m.text!r} -> {m.replacement!r}\t[{m.tests}]')
+            where = f'[{" ".join(m.targets)}] ' if m.targets else ''
+            print(f'{m.name}\t{m.file}\t{m.text!r} -> {m.replacement!r}\t{where}{m.tests}')
         print(f'{len(mutants)} mutants')
         return 0
 
@@ -127,15 +150,25 @@ def main():
     log = os.path.join(args.work, 'mutation-check.log')
     os.makedirs(args.work, exist_ok=True)
     open(log, 'w').close()
-    print(f'copying the tree to {src}; log in {log}', flush=True)
-    copy_tree(ROOT, src)
+    if args.ref:
+        print(f'exporting {args.ref} to {src}; log in {log}', flush=True)
+        if os.path.exists(src):
+            shutil.rmtree(src)
+        os.makedirs(src)
+        archive = subprocess.run(['git', '-C', ROOT, 'archive', args.ref], capture_output=True)
+        if archive.returncode != 0:
+            sys.exit(f'git archive {args.ref}: {archive.stderr.decode().strip()}')
+        subprocess.run(['tar', '-x', '-C', src], input=archive.stdout, check=True)
+    else:
+        print(f'copying the working tree to {src}; log in {log}', flush=True)
+        copy_tree(ROOT, src)
     jobs = str(os.cpu_count() or 2)
     if run(['cmake', '-S', src, '-B', build, '-DCMAKE_BUILD_TYPE=Release',
             '-DLIGHTGUIDE_BUILD_TESTS=ON', '-DLIGHTGUIDE_BUILD_BENCH=OFF'], src, log) != 0:
         print('configure failed; see the log', file=sys.stderr)
         return 2
     print('building the unmutated tree', flush=True)
-    if run(['cmake', '--build', build, '-j', jobs], src, log) != 0:
+    if run(build_cmd(build, jobs), src, log) != 0:
         print('the unmutated tree does not build; see the log', file=sys.stderr)
         return 2
 
@@ -169,7 +202,7 @@ def main():
             try:
                 with open(path, 'w', encoding='utf-8') as f:
                     f.write(original.replace(m.text, m.replacement, 1))
-                if run(['cmake', '--build', build, '-j', jobs], src, log) != 0:
+                if run(build_cmd(build, jobs, m.targets), src, log) != 0:
                     verdict, why = 'NOT APPLICABLE', 'does not compile'
                 else:
                     rc = run(['ctest', '-R', m.tests, '-j', jobs, '--timeout', str(args.timeout)],
@@ -184,7 +217,7 @@ def main():
         print(f'{verdict:<15} {m.name:<40} {dt:6.0f} s  {why}', flush=True)
 
     # Leave the scratch build unmutated (the last restore may not be built yet).
-    run(['cmake', '--build', build, '-j', jobs], src, log)
+    run(build_cmd(build, jobs), src, log)
     killed = results.count('KILLED')
     survived = results.count('SURVIVED')
     na = results.count('NOT APPLICABLE')
