@@ -11,7 +11,7 @@
 //             axis; y = arc length radius * phi, phi in [-180, 180) deg measured from `up`
 //             (projected normal to the axis) towards axis x up; height = 2 pi radius.
 //             Tessellated into facets() flat facets whose edges lie on cell boundaries; cell
-//             areas are those of the facets (within 1e-4 of the smooth cylinder's).
+//             areas are those of the facets (within 1.004e-4 of the smooth cylinder's).
 #pragma once
 
 #include <string>

@@ -11,26 +11,23 @@
 namespace lg {
 namespace {
 
-// An 8 x 8 floor 200 x 200 mm under an isotropic point source 100 mm above its centre; exact
+// An n x n floor 200 x 200 mm under an isotropic point source 100 mm above its centre; exact
 // cell means from the solid angle of each cell's rectangle (Van Oosterom & Strackee).
 struct point_floor {
   scene s;
   irradiance_detector d;
   double flux = 1000.0, h = 100.0;
-  point_floor() {
+  explicit point_floor(int n = 8) {
     d.id = "floor";
     d.width = d.height = 200.0;
-    d.nx = d.ny = 8;
+    d.nx = d.ny = n;
     s.add_detector(d);
     s.add_source(make_point_source(flux, {0, 0, h}));
     s.commit();
   }
   // Solid angle of the rectangle [x0, x1] x [y0, y1] at depth h below the source.
   double solid_angle(double x0, double x1, double y0, double y1) const {
-    const auto corner = [&](double x, double y) {
-      return std::atan2(x * y, h * std::sqrt(x * x + y * y + h * h));
-    };
-    return corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
+    return test::rect_solid_angle(x0, x1, y0, y1, h);
   }
   double exact_lux(int cell) const {
     const double cw = d.width / d.nx;
@@ -50,7 +47,7 @@ struct point_floor {
 };
 
 TEST(auto_method, detector_error_is_never_worse_than_the_histogram_of_the_same_photons) {
-  point_floor f;
+  point_floor f(16);
   solver_settings st = test::solver(solver_method::automatic, 32, 6250);  // 200,000 photons
   const solver_output a = run_solver(f.s, st);
   solver_settings fw = st;
@@ -60,11 +57,16 @@ TEST(auto_method, detector_error_is_never_worse_than_the_histogram_of_the_same_p
   const double ea = f.rms_relative(a.detectors[0].cells), eh = f.rms_relative(h.detectors[0].cells);
   std::printf("  cell RMS relative error: auto %.4f (%s, path share %.2f), histogram %.4f\n", ea,
               a.detectors[0].estimator.c_str(), a.detectors[0].path_share, eh);
-  EXPECT_LE(ea, eh);
-  // And the flux against its closed form within the reported bound.
+  // About half (README). Over 256 cells ln(ea / eh) has a spread of about
+  // sqrt(2 / 256 + 2 / 256) / 2 = 0.0625, so 3/4 is 6 of them above the expected 0.5.
+  EXPECT_LT(ea, 0.75 * eh);
+  // And the flux against its closed form within the reported bound, widened from its 95 % to
+  // the suite's false-alarm rate.
   const double exact = f.flux / (4.0 * pi) * f.solid_angle(-100, 100, -100, 100);
-  EXPECT_LE(std::abs(a.detectors[0].flux_lm.value - exact), a.detectors[0].flux_lm.error)
-      << a.detectors[0].flux_lm.value << " vs " << exact;
+  const estimate& fl = a.detectors[0].flux_lm;
+  const double widen = test::t_bound(1, st.replicates) / student_t_quantile(0.975, st.replicates - 1);
+  EXPECT_LE(std::abs(fl.value - exact), std::abs(fl.bias) + widen * (fl.error - std::abs(fl.bias)))
+      << fl.value << " vs " << exact;
   EXPECT_TRUE(a.photons.ledger.closes());
 }
 

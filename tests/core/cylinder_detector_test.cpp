@@ -88,7 +88,19 @@ TEST(cylinder_detector, frame_cells_and_mesh_agree) {
     EXPECT_LT(n.dot(centroid - centroid.dot(d.normal) * d.normal), 0.0);
   }
   EXPECT_NEAR(area, d.area_mm2(), 1e-9 * area);
-  EXPECT_NEAR(d.area_mm2() / (2.0 * pi * d.radius * d.width), 1.0, 1e-3);
+  // Facet areas: f flat facets of chord 2 r sin(pi / f), short of the smooth cylinder by
+  // 1 - sin(x) / x ~ pi^2 / (6 f^2) <= 1.004e-4 at the minimum of 128 facets (README), for any ny.
+  for (int ny : {1, 4, 12, 100, 129, 256}) {
+    irradiance_detector c = d;
+    c.ny = ny;
+    const int f = c.facets();
+    EXPECT_GE(f, 128);
+    EXPECT_EQ(f % ny, 0);
+    EXPECT_NEAR(c.area_mm2(), c.width * f * 2.0 * c.radius * std::sin(pi / f), 1e-12 * c.area_mm2()) << ny;
+    const double short_by = 1.0 - c.area_mm2() / (2.0 * pi * c.radius * c.width);
+    EXPECT_GT(short_by, 0.0);
+    EXPECT_LE(short_by, 1.0041e-4) << ny << " cells around";
+  }
 }
 
 TEST(cylinder_detector, forward_tracer_counts_follow_the_solid_angle_of_each_cell) {

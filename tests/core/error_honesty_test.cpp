@@ -233,9 +233,11 @@ TEST(error_honesty, bounds_hold_the_actual_error_and_are_not_vacuous) {
   int ratios = 0;
   for (const honesty_case& c : list) {
     case_result r;
+    double scale = 0.0;
     for (int k = 0; k < seeds; ++k) {
       scene s;
       const double exact = c.build(s);
+      scale = std::abs(exact);
       solver_settings st = c.settings;
       st.seed = test::test_seed() + 7919 * uint64_t(k);
       const solver_output out = run_solver(s, st);
@@ -251,7 +253,7 @@ TEST(error_honesty, bounds_hold_the_actual_error_and_are_not_vacuous) {
     const double rms = std::sqrt(r.sq_error / r.runs), mean_bound = r.bound / r.runs;
     runs += r.runs;
     covered += r.covered;
-    if (rms > 1e-9 * std::abs(c.build ? 1.0 : 1.0) && mean_bound > 0.0) {  // exact cases say nothing
+    if (rms > 1e-9 * scale && mean_bound > 0.0) {  // exact cases say nothing
       ratio_sum += mean_bound / rms;
       ++ratios;
     }

@@ -289,17 +289,23 @@ TEST(hollow_tube_transmission, tessellation_bias_is_below_the_tolerance) {
       tessellation_bias(tube_segments, p, R, theta, 100000, test::test_seed());
   std::printf("  polygon - circle at p %g, theta 45, R %.2f (MC tolerance %.2e):\n", p, R,
               tolerance);
-  for (int n : {64, 128, 256, 512}) {
-    const bias_estimate b = n == 64 ? coarse
-                            : n == tube_segments
-                                ? used
-                                : tessellation_bias(n, p, R, theta, 100000, test::test_seed());
+  const bias_estimate half = tessellation_bias(128, p, R, theta, 100000, test::test_seed());
+  for (int n : {64, 128, 256}) {
+    const bias_estimate& b = n == 64 ? coarse : n == 128 ? half : used;
     std::printf("    %4d sides: %+.2e (stderr %.1e)\n", n, b.mean, b.stderr_);
   }
   // The bias with the tessellation the tests use, at its upper confidence bound, stays below a
-  // tenth of the Monte Carlo tolerance; a coarse polygon shows a bias (the check can fail).
-  EXPECT_LT(std::abs(used.mean) + test::z_bound(2) * used.stderr_, 0.1 * tolerance);
-  EXPECT_GT(std::abs(coarse.mean), test::z_bound(2) * coarse.stderr_);
+  // tenth of the Monte Carlo tolerance and below the README's 4e-4; a coarse polygon shows a
+  // bias (the check can fail).
+  EXPECT_LT(std::abs(used.mean) + test::z_bound(4) * used.stderr_, 0.1 * tolerance);
+  EXPECT_LT(std::abs(used.mean) + test::z_bound(4) * used.stderr_, 4e-4);
+  EXPECT_GT(std::abs(coarse.mean), test::z_bound(4) * coarse.stderr_);
+  // O(1/N^2): halving the sides quadruples the bias (ratio 4, allowed 2..8 over the noise).
+  const double ratio = coarse.mean / half.mean;
+  const double ratio_se = std::abs(ratio) * std::hypot(coarse.stderr_ / coarse.mean, half.stderr_ / half.mean);
+  std::printf("    bias(64) / bias(128) = %.2f +- %.2f (1/N^2: 4)\n", ratio, ratio_se);
+  EXPECT_GT(ratio + test::z_bound(4) * ratio_se, 2.0);
+  EXPECT_LT(ratio - test::z_bound(4) * ratio_se, 8.0);
 }
 
 // ---- Rectangular pipe through the spec loader -----------------------------------------------
