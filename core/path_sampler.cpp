@@ -80,15 +80,13 @@ double path_sampler::radiance(vec3 o, vec3 d, media_stack media, bool count_emis
     const bool hit = s_.intersect(o, d, h);
     ++segments;
     const double t_hit = hit ? h.t : std::numeric_limits<double>::infinity();
-    double t_emit = t_hit;
-    const int src = s_.nearest_area_source(o, d, t_emit);
     const int cur = media.top();
-    if (cur >= 0 && s_.media()[cur].absorption_per_mm > 0.0 && std::isfinite(t_emit))
-      beta *= std::exp(-s_.media()[cur].absorption_per_mm * t_emit);
-    if (src >= 0) {
-      if (count_emission) L += beta * s_.sources()[size_t(src)]->luminance_cd_m2();
-      return L;
-    }
+    const double a = cur >= 0 ? s_.media()[cur].absorption_per_mm : 0.0;
+    if (count_emission)
+      s_.for_each_area_source(o, d, t_hit, [&](int src, double t) {
+        L += beta * (a > 0.0 ? std::exp(-a * t) : 1.0) * s_.sources()[size_t(src)]->luminance_cd_m2();
+      });
+    if (a > 0.0 && std::isfinite(t_hit)) beta *= std::exp(-a * t_hit);
     if (!hit) return L;
     const surface& sf = surfaces[h.surface];
     const double cos_d = d.dot(h.ng);

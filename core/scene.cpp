@@ -396,15 +396,6 @@ bool scene::intersect_excluding(const vec3& o, const vec3& d, unsigned exclude, 
   return trace(rh, ctx.base, hit);
 }
 
-int scene::nearest_area_source(const vec3& o, const vec3& d, double& t) const {
-  int src = -1;
-  for (size_t i = 0; i < sources_.size(); ++i) {
-    double ti;
-    if (sources_[i]->intersect_emitter(o, d, t, ti)) t = ti, src = int(i);
-  }
-  return src;
-}
-
 double scene::offset_distance(const vec3& p) {
   // A few float ulps of the largest coordinate: Embree works in float.
   return 16.0 * double(FLT_EPSILON) * std::max(1.0, p.cwiseAbs().maxCoeff());

@@ -109,9 +109,16 @@ class scene {
                            double tfar, ray_hit& hit) const;
   // True when two solids' bounding boxes touch or overlap, so faces may coincide.
   bool solids_may_touch() const { return solids_may_touch_; }
-  // Area sources that are not geometry, seen by eye paths: the nearest front-side hit before
-  // t (which it lowers to that hit), or -1.
-  int nearest_area_source(const vec3& o, const vec3& d, double& t) const;
+  // Area sources that are not geometry: f(source, t) for every one whose emitting side the ray
+  // (o, d) meets before t_max. Photons pass through them, so eye paths add their luminance and
+  // go on (stopping there would hide from the eye the light photons bring through them).
+  template <class F>
+  void for_each_area_source(const vec3& o, const vec3& d, double t_max, F&& f) const {
+    for (size_t i = 0; i < sources_.size(); ++i) {
+      double t;
+      if (sources_[i]->intersect_emitter(o, d, t_max, t)) f(int(i), t);
+    }
+  }
   // Origin for a new ray leaving point p on the side of normal n that `side` points to.
   static vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& side);
   static double offset_distance(const vec3& p);  // how far offset_origin moves off the surface

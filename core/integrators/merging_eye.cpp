@@ -37,8 +37,9 @@ eye_record trace_camera_sample(const scene& s, const eye_tracer_settings& st, si
   double S = 1.0;
   const auto& surfaces = s.surfaces();
 
-  const auto emission = [&](int source, int medium) {
-    const double Le = s.sources()[size_t(source)]->luminance_cd_m2();
+  // Emission of `source` reached through `medium`, attenuated by `att` since the last vertex.
+  const auto emission = [&](int source, int medium, double att) {
+    const double Le = att * s.sources()[size_t(source)]->luminance_cd_m2();
     if (!merged) {
       e.direct += beta * Le;
       return;
@@ -56,17 +57,17 @@ eye_record trace_camera_sample(const scene& s, const eye_tracer_settings& st, si
     ray_hit h;
     const bool hit = s.intersect(o, d, h);
     ++e.segments;
-    double t_emit = hit ? h.t : std::numeric_limits<double>::infinity();
-    const int src = s.nearest_area_source(o, d, t_emit);
+    const double t_hit = hit ? h.t : std::numeric_limits<double>::infinity();
     const int cur = media.top();
-    if (cur >= 0 && s.media()[size_t(cur)].absorption_per_mm > 0.0 && std::isfinite(t_emit)) {
-      const double att = std::exp(-s.media()[size_t(cur)].absorption_per_mm * t_emit);
+    const double a = cur >= 0 ? s.media()[size_t(cur)].absorption_per_mm : 0.0;
+    // Area sources are passed through, as photons pass through them.
+    s.for_each_area_source(o, d, t_hit, [&](int src, double t) {
+      emission(src, cur, a > 0.0 ? std::exp(-a * t) : 1.0);
+    });
+    if (a > 0.0 && std::isfinite(t_hit)) {
+      const double att = std::exp(-a * t_hit);
       beta *= att;
       S *= att;
-    }
-    if (src >= 0) {
-      emission(src, cur);
-      return e;  // emitters are opaque to the eye
     }
     if (!hit) return e;
     if (!merged) fp.transfer(d, h.t, h.ng);  // the footprint matters up to the merge vertex
@@ -77,7 +78,7 @@ eye_record trace_camera_sample(const scene& s, const eye_tracer_settings& st, si
       o = scene::offset_origin(h.p, h.ng, d);
       continue;
     }
-    if (sf.emitter >= 0 && (cos_d < 0.0) == sf.emit_front) emission(sf.emitter, cur);
+    if (sf.emitter >= 0 && (cos_d < 0.0) == sf.emit_front) emission(sf.emitter, cur, 1.0);
 
     const surface_crossing cr = resolve_crossing(s, h, o, d, media);
     const eye_scatter es = s.materials()[size_t(cr.material)]->sample_eye(cr.it, u);

@@ -64,16 +64,16 @@ TEST(path_tracer, sees_emitter_directly_and_through_a_mirror) {
   for (double v : test::values(r.cameras[1])) EXPECT_NEAR(v, m_over_pi, 1e-9 * m_over_pi);
 }
 
-// A camera inside an absorbing glass block (n = 1.5, a = 0.05 / mm, faces 10 mm in front of
-// and behind it) looks out through its face at an emitter in air. Radiance over n^2 is
-// conserved across the interface, so inside it is n^2 T Le attenuated over the 10 / cos mm to
-// the face, plus the light reflected at the face and again at the back face (a further
-// 40 / cos mm each time): n^2 Le T e^(-10 a / c) / (1 - R^2 e^(-40 a / c)), with R and
-// T = 1 - R of Fresnel at the ray's angle. Each eye path is
-// one specular chain (the reflection choices are the only noise). Every method that follows eye
-// paths through dielectrics (path; auto and sppm, whose cone vertex is the face) must agree.
+// A camera inside an absorbing glass block (n = 2, so R = 1/9 at normal incidence; a = 0.05 / mm;
+// faces 10 mm in front of and behind it) looks out through its face at an emitter in air.
+// Radiance over n^2 is conserved across the interface, so inside it is n^2 T Le attenuated over
+// the 10 / cos mm to the face, plus the light reflected at the face and again at the back face
+// (a further 40 / cos mm each time): n^2 Le T e^(-10 a / c) / (1 - R^2 e^(-40 a / c)), with R
+// and T = 1 - R of Fresnel at the ray's angle. Each eye path is one specular chain (the
+// reflection choices are the only noise). Every method that follows eye paths through
+// dielectrics (path; auto and sppm, whose cone vertex is the face) must agree.
 TEST(path_tracer, camera_inside_absorbing_glass_sees_n_squared_t_le) {
-  const double n = 1.5, flux = 1000.0, side = 400.0, a = 0.05;
+  const double n = 2.0, flux = 1000.0, side = 400.0, a = 0.05;
   for (const solver_method m : {solver_method::path, solver_method::automatic, solver_method::sppm}) {
     scene s;
     const int glass = s.add_material("glass", make_dielectric(n, a));
@@ -105,7 +105,9 @@ TEST(path_tracer, camera_inside_absorbing_glass_sees_n_squared_t_le) {
     const double tol = test::t_bound(1, st.replicates) * img.mean.stderr_ + std::abs(img.mean.bias) + 1e-3 * exact;
     std::printf("  %s: image mean %.2f vs exact %.2f (tolerance %.2f: stderr %.2f, "
                 "bias %.2f)\n", method_name(m), img.mean.value, exact, tol, img.mean.stderr_, img.mean.bias);
-    EXPECT_LT(tol, 0.1 * exact) << method_name(m) << ": too noisy to pin the n^2 factor";
+    // Power: path must see the 6 % of the Fresnel choice; every method the n^2 factor (4x) and
+    // the attenuation (e^0.25 = 1.28 for half the coefficient).
+    EXPECT_LT(tol, (m == solver_method::path ? 0.03 : 0.15) * exact) << method_name(m) << ": too noisy";
     EXPECT_NEAR(img.mean.value, exact, tol) << method_name(m);
   }
 }
@@ -138,6 +140,44 @@ TEST(path_tracer, furnaces_give_le_over_one_minus_r) {
     st.samples_per_pass = 16;
     const solver_output r = run_solver(s, st);
     expect_all(r.cameras[0], flux / (area * 1e-6) / pi / (1.0 - c.R), st.replicates, c.what);
+  }
+}
+
+// Area sources are not geometry: photons pass through them, and so must eye paths. A square
+// shaft with lossless mirror walls (the method of images makes it an infinite slab) holds a
+// Lambertian floor (rho), an emitter spanning the shaft halfway up, facing down, and a mirror
+// ceiling (R). The floor's light passes up through the emitter, comes back from the ceiling and
+// passes down through it again: E = M + R rho E on the floor, and looking up through the emitter
+// a camera sees M / pi + R rho E / pi = M / (pi (1 - R rho)) (an eye path that stopped at the
+// emitter would see M / pi).
+TEST(path_tracer, light_passes_through_area_emitters) {
+  const double w = 100.0, rho = 0.8, R = 0.9, flux = 100.0;
+  for (const solver_method m : {solver_method::path, solver_method::automatic}) {
+    scene s;
+    const int wall = s.add_material("wall", make_mirror(1.0, 0.0));
+    const int ceiling = s.add_material("ceiling", make_mirror(R, 0.0));
+    const int floor = s.add_material("floor", make_lambertian(rho));
+    s.add_object({"floor", make_rectangle({0, 0, 0}, vec3::UnitZ(), vec3::UnitY(), w, w), {floor}, -1});
+    s.add_object({"ceiling", make_rectangle({0, 0, 100}, -vec3::UnitZ(), vec3::UnitY(), w, w), {ceiling}, -1});
+    for (int k = 0; k < 4; ++k) {
+      const double phi = 0.5 * pi * k;
+      const vec3 n(-std::cos(phi), -std::sin(phi), 0.0);
+      s.add_object({"wall" + std::to_string(k), make_rectangle(-0.5 * w * n + vec3(0, 0, 50), n, vec3::UnitZ(), w, 100.0), {wall}, -1});
+    }
+    s.add_source(make_lambertian_rect(flux, {0, 0, 50}, -vec3::UnitZ(), vec3::UnitY(), w, w));
+    s.add_camera(camera({0, 0, 10}, {0, 0, 60}, vec3::UnitY(), 30.0, 4));
+    s.commit();
+    solver_settings st = test::solver(m, 16, m == solver_method::path ? 0 : 20000);
+    st.replicates = 16;
+    if (m == solver_method::path) st.samples_per_pass = 8;
+    const solver_output r = run_solver(s, st);
+    const double M = flux / (w * w * 1e-6), exact = M / pi / (1.0 - R * rho);
+    const estimate& mean = r.cameras[0].mean;
+    const double tol = test::t_bound(1, st.replicates) * mean.stderr_ + std::abs(mean.bias) + 1e-9 * exact;
+    std::printf("  %s: camera through the emitter %.2f vs M / (pi (1 - R rho)) = %.2f (tolerance %.2f; "
+                "M / pi = %.2f)\n", method_name(m), mean.value, exact, tol, M / pi);
+    EXPECT_LT(tol, 0.25 * exact) << method_name(m) << ": too noisy to tell 1 / (1 - R rho) = 3.6 from 1";
+    EXPECT_NEAR(mean.value, exact, tol) << method_name(m);
   }
 }
 
