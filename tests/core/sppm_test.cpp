@@ -324,6 +324,28 @@ TEST(sppm, mirror_furnace_gives_le_over_one_minus_r) {
                 std::vector<bool>(n, true), st.replicates, "mirror furnace");
 }
 
+TEST(sppm, wide_cones_in_a_mirror_furnace_are_unbiased) {
+  // The radiance in a furnace is uniform, so a cone of any width gathers it exactly if its
+  // measure is the projected solid angle pi sin^2 cos(theta_s): at 40 degrees the plain solid
+  // angle 2 pi (1 - cos) would be 13 % larger.
+  const double R = 0.5;
+  furnace f;
+  make_furnace(f, make_mirror(R, 0.0), 100.0);
+  solver_settings st = base_settings(16, 50000);
+  st.replicates = 16;
+  st.max_specular_depth = 1;
+  st.initial_radius_mm = 20.0;
+  st.initial_cone_deg = 40.0;
+  st.alpha = st.alpha_cone = 0.98;
+  const solver_output r = run_solver(f.s, st);
+  const size_t n = r.cameras[0].pixels.size();
+  expect_pixels(r.cameras[0], std::vector<double>(n, f.m_over_pi / (1.0 - R)),
+                std::vector<bool>(n, true), st.replicates, "40 deg cones");
+  // A scale check that can see 13 %.
+  const estimate& m = r.cameras[0].mean;
+  EXPECT_LT(t_bound(1, st.replicates) * m.stderr_ + std::abs(m.bias), 0.06 * f.m_over_pi / (1.0 - R));
+}
+
 // --- Convergence rates ------------------------------------------------------------------------
 
 // The RMSE slope the classic rule gives an unbiased (uniform) furnace over these passes: the
