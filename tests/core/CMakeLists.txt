@@ -15,6 +15,9 @@ add_executable(core_tests
   error_honesty_test.cpp
   auto_method_test.cpp
   camera_test.cpp
+  replicate_stats_test.cpp
+  kernel_estimate_test.cpp
+  run_control_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lightguide_core GTest::gtest_main)
 
