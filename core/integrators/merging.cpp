@@ -318,7 +318,14 @@ class merging_integrator final : public integrator {
       }
       if ((p + 1) % R == 0) update_sample_weights(p + 1);
     };
-    const auto snapshot = [&](int passes_done) { return state(passes_done, local); };
+    const auto snapshot = [&](int passes_done) {
+      // This run's eye segments are counted per slot until the end: the checkpoint carries them.
+      const uint64_t before = eye_segments_;
+      for (uint64_t n : slot_segments) eye_segments_ += n;
+      auto snap = state(passes_done, local);
+      eye_segments_ = before;
+      return snap;
+    };
     const pass_loop_result loop =
         run_pass_loop(first_pass_, st_.passes, R, st_, c, step,
                       [&] { return layout_.worst_relative_error(stats_, st_.confidence); }, snapshot);

@@ -151,10 +151,8 @@ TEST(run_control, periodic_checkpoints_of_an_unstopped_run_resume_exactly) {
         ++calls;
         EXPECT_EQ(d, 4) << what;
       };
-      // sppm and auto checkpoints do not carry the eye segments traced since their run started
-      // (a count reported only in timing.json), so only path's count is compared.
-      expect_same(resumed->run(rc), whole, what + " resumed after pass " + std::to_string(done),
-                  m == solver_method::path);
+      // Eye segments included: a checkpoint carries those traced since its run started.
+      expect_same(resumed->run(rc), whole, what + " resumed after pass " + std::to_string(done));
       EXPECT_EQ(calls, done == 2 ? 1 : 0) << what;
     }
   }
