@@ -2,8 +2,9 @@
 // patch a visible point lies on. A patch is a connected set of triangles of one surface id
 // joined across edges that turn by less than 10 degrees (a flat wall, a smoothly tessellated
 // sphere); its boundary is every other edge. Photons only land on the patch, so a kernel disc
-// that hangs over its boundary gathers from less than pi r^2: on the 5 mm wide TIR walls of a
-// light-guide rod a 6 mm kernel would lose three quarters of its photons. The area of a disc
+// that hangs over its boundary gathers from less than pi r^2: on the 5 mm wide TIR wall of a
+// light-guide rod a 6 mm kernel centred on the wall keeps 58 of its 113 mm^2 (less towards the
+// wall's edges), so measured as a whole disc it would read half the light. The area of a disc
 // clipped to the patch is exact for flat patches (the circle-polygon sum over the boundary
 // edges near the disc) and, for curved ones, computed in the tangent plane.
 #pragma once
