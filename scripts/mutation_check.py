@@ -2,8 +2,9 @@
 """Mutation check: does the test suite reject small, deliberate bugs?
 
 Each mutant of the list (default tests/mutants.tsv) replaces one exact piece of source text. The
-check copies the working tree into a scratch folder (the tree itself is never modified, so an
-interrupted check leaves nothing behind), builds it once, runs the tests each mutant names on the
+check copies the working tree (or a commit, --ref) into a scratch folder; the tree itself is never
+modified, so an interrupted check leaves nothing behind, and only changed files are rewritten, so a
+later check rebuilds only what changed. It builds the copy, runs the tests each mutant names on the
 unmutated build (they must pass, or nothing could be "killed"), then for every mutant applies it,
 rebuilds incrementally, runs those tests and restores the file.
 
@@ -26,6 +27,7 @@ Set MUTATION_BUILD_LOCK=FILE to take flock(1) on FILE around every build, so the
 a machine with other builds without running two at once.
 """
 import argparse
+import filecmp
 import os
 import shutil
 import subprocess
@@ -100,14 +102,32 @@ def run(cmd, cwd, log, timeout=None):
             return 'timeout'
 
 
-def copy_tree(src, dst):
-    skip = {'.git', 'build', 'build-asan', 'build-libfuzzer', 'build-mutants', 'build-cov'}
-    if os.path.exists(dst):
-        shutil.rmtree(dst)
-
-    def ignore(folder, names):
-        return [n for n in names if folder == src and (n in skip or n.startswith('build'))]
-    shutil.copytree(src, dst, ignore=ignore, symlinks=True)
+def sync_tree(src, dst, skip_top=()):
+    """Makes dst a copy of src, rewriting only files whose bytes differ (so an incremental build
+    of the scratch tree recompiles only what changed since the last check)."""
+    os.makedirs(dst, exist_ok=True)
+    keep = set()
+    for folder, dirs, files in os.walk(src):
+        rel = os.path.relpath(folder, src)
+        if rel == '.':
+            dirs[:] = [d for d in dirs if d not in skip_top and not d.startswith('build') and d != '.git']
+        out = os.path.join(dst, rel)
+        os.makedirs(out, exist_ok=True)
+        keep.add(os.path.normpath(out))
+        for f in files:
+            a, b = os.path.join(folder, f), os.path.join(out, f)
+            keep.add(os.path.normpath(b))
+            if os.path.islink(a):
+                if os.path.lexists(b):
+                    os.remove(b)
+                os.symlink(os.readlink(a), b)
+            elif not (os.path.isfile(b) and filecmp.cmp(a, b, shallow=False)):
+                shutil.copy2(a, b)
+    for folder, dirs, files in os.walk(dst, topdown=False):
+        for name in files + dirs:
+            p = os.path.normpath(os.path.join(folder, name))
+            if p not in keep:
+                shutil.rmtree(p) if os.path.isdir(p) and not os.path.islink(p) else os.remove(p)
 
 
 def count_tests(build, regex, log):
@@ -152,16 +172,19 @@ def main():
     open(log, 'w').close()
     if args.ref:
         print(f'exporting {args.ref} to {src}; log in {log}', flush=True)
-        if os.path.exists(src):
-            shutil.rmtree(src)
-        os.makedirs(src)
+        export = os.path.join(args.work, 'export')
+        if os.path.exists(export):
+            shutil.rmtree(export)
+        os.makedirs(export)
         archive = subprocess.run(['git', '-C', ROOT, 'archive', args.ref], capture_output=True)
         if archive.returncode != 0:
             sys.exit(f'git archive {args.ref}: {archive.stderr.decode().strip()}')
-        subprocess.run(['tar', '-x', '-C', src], input=archive.stdout, check=True)
+        subprocess.run(['tar', '-x', '-C', export], input=archive.stdout, check=True)
+        sync_tree(export, src)
+        shutil.rmtree(export)
     else:
         print(f'copying the working tree to {src}; log in {log}', flush=True)
-        copy_tree(ROOT, src)
+        sync_tree(ROOT, src)
     jobs = str(os.cpu_count() or 2)
     if run(['cmake', '-S', src, '-B', build, '-DCMAKE_BUILD_TYPE=Release',
             '-DLIGHTGUIDE_BUILD_TESTS=ON', '-DLIGHTGUIDE_BUILD_BENCH=OFF'], src, log) != 0:

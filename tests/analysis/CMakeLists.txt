@@ -2,6 +2,7 @@ include(GoogleTest)
 add_executable(analysis_tests
   uniformity_test.cpp
   axial_emission_test.cpp
+  detector_stats_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/core/stats.cpp
 )
 target_include_directories(analysis_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "core/scene.h"
 #include "tests/core/stats.h"
 
@@ -53,6 +55,36 @@ TEST(axial_emission, point_source_bands_follow_the_closed_form) {
   for (int ix = 0; ix < d.nx; ++ix)
     EXPECT_NEAR(b.lm_per_m[size_t(ix)].value, a.lm_per_m[size_t(ix)].value,
                 1e-9 * a.lm_per_m[size_t(ix)].value);
+}
+
+TEST(axial_emission, cell_errors_add_in_quadrature) {
+  // sppm / path: a band's flux is the sum of its cells' flux, its standard error that of
+  // independent cells: sqrt(sum (stderr_lux * cell_m2)^2) / band length (README).
+  irradiance_detector d;
+  d.shape = detector_shape::cylinder;
+  d.radius = 10.0;
+  d.width = 60.0;
+  d.height = 2.0 * pi * d.radius;
+  d.nx = 4;
+  d.ny = 6;
+  std::mt19937_64 rng(test::test_seed());
+  std::uniform_real_distribution<double> U(0.5, 2.0);
+  std::vector<estimate> cells(size_t(d.nx) * d.ny);
+  for (estimate& e : cells) e = {1000.0 * U(rng), 30.0 * U(rng)};
+  const axial_emission a = axial_emission_from_cells(d, cells);
+  ASSERT_EQ(a.lm_per_m.size(), size_t(d.nx));
+  const double cell_m2 = 1e-6 * d.cell_area_mm2(), band_m = 1e-3 * d.width / d.nx;
+  for (int ix = 0; ix < d.nx; ++ix) {
+    double f = 0.0, var = 0.0;
+    for (int iy = 0; iy < d.ny; ++iy) {
+      const estimate& e = cells[size_t(iy) * d.nx + ix];
+      f += e.value * cell_m2;
+      var += e.stderr_ * cell_m2 * e.stderr_ * cell_m2;
+    }
+    EXPECT_NEAR(a.lm_per_m[size_t(ix)].value, f / band_m, 1e-12 * f / band_m) << ix;
+    EXPECT_NEAR(a.lm_per_m[size_t(ix)].stderr_, std::sqrt(var) / band_m, 1e-12 * std::sqrt(var) / band_m) << ix;
+    EXPECT_NEAR(a.x_mm[size_t(ix)], -30.0 + 7.5 + 15.0 * ix, 1e-12);
+  }
 }
 
 }  // namespace

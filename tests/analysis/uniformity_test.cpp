@@ -1,12 +1,20 @@
-// Uniformity metrics against hand-computed values on synthetic grids, and their Monte Carlo
-// uncertainties against the spread over repeated synthetic runs (a chi-square test on the
-// variance ratio, Bonferroni over the metrics), on smooth, evenly lit and sparse grids.
+// Uniformity metrics against hand-computed values on synthetic grids and integer arithmetic
+// (point sets on every grid up to 64 x 64), the region of interest, the low-count warning, the
+// split-sample estimator's formula on a case it gives exactly, and the Monte Carlo
+// uncertainties against the spread over 600 repeated synthetic runs (ratio of reported to
+// actual standard error, pooled over the metrics, with the power to reject errors scaled by
+// 0.8 or 1.25) on smooth, evenly lit and sparse grids.
 #include "analysis/uniformity.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
+
+#include "core/rng.h"
 
 #include "tests/core/stats.h"
 
@@ -70,6 +78,107 @@ TEST(uniformity_metrics, region_of_interest) {
   EXPECT_DOUBLE_EQ(m[1], 4.0 / ((11 * 4.0 + 8) / 12));
 }
 
+TEST(uniformity_metrics, point_sets_match_integer_arithmetic_on_every_grid_up_to_64) {
+  // A point at the fraction k/d of n cells from lo takes the cell lo + floor(k n / d) (README:
+  // "a point takes the cell containing it"), computed here in integers: 9 points at 1/6,
+  // 1/2, 5/6 (rows outer, columns inner), then the near-corner points at 1/12 and 11/12.
+  // On 3 x 3 and 6 x 6 alone floor(n / 5) = floor(n / 6) and floor(0.9 n) = floor(11 n / 12).
+  const auto at = [](int lo, int n, int k, int d) { return lo + std::min(n - 1, k * n / d); };
+  for (int nx = 1; nx <= 64; ++nx)
+    for (int ny = 1; ny <= 64; ++ny) {
+      const int ix0 = nx % 5, iy0 = ny % 3;  // a region of interest away from the grid origin
+      const cell_range roi{ix0, iy0, ix0 + nx, iy0 + ny};
+      const auto p = uniformity_points(roi);
+      int k = 0;
+      for (int fy : {1, 3, 5})
+        for (int fx : {1, 3, 5}) {
+          ASSERT_EQ(p[k], (std::array<int, 2>{at(ix0, nx, fx, 6), at(iy0, ny, fy, 6)}))
+              << nx << " x " << ny << ", point " << k;
+          ++k;
+        }
+      for (int fy : {1, 11})
+        for (int fx : {1, 11}) {
+          ASSERT_EQ(p[k], (std::array<int, 2>{at(ix0, nx, fx, 12), at(iy0, ny, fy, 12)}))
+              << nx << " x " << ny << ", point " << k;
+          ++k;
+        }
+    }
+  // The metrics read those cells: distinct values, so min and max name the cells.
+  for (int n = 1; n <= 64; ++n) {
+    const int w = n + 3;  // grid columns; the ROI starts at column 2, row 1
+    const cell_range roi{2, 1, 2 + n, 1 + n};
+    std::vector<double> v(size_t(w) * (n + 2));
+    for (size_t i = 0; i < v.size(); ++i) v[i] = 1.0 + double((i * 7919) % 10007);
+    double lo9 = HUGE_VAL, hi9 = -HUGE_VAL, lo13 = HUGE_VAL, hi13 = -HUGE_VAL;
+    const auto take = [&](int ix, int iy, bool nine) {
+      const double x = v[size_t(iy) * w + ix];
+      lo13 = std::min(lo13, x), hi13 = std::max(hi13, x);
+      if (nine) lo9 = std::min(lo9, x), hi9 = std::max(hi9, x);
+    };
+    for (int fy : {1, 3, 5})
+      for (int fx : {1, 3, 5}) take(at(2, n, fx, 6), at(1, n, fy, 6), true);
+    for (int fy : {1, 11})
+      for (int fx : {1, 11}) take(at(2, n, fx, 12), at(1, n, fy, 12), false);
+    const auto m = uniformity_metrics(v, w, roi);
+    EXPECT_DOUBLE_EQ(m[3], lo9 / hi9) << n;
+    EXPECT_DOUBLE_EQ(m[4], lo13 / hi13) << n;
+  }
+}
+
+TEST(uniformity_metrics, region_of_interest_includes_cells_centred_on_its_edges) {
+  irradiance_detector d;
+  d.width = 100;
+  d.height = 50;
+  d.nx = 10;
+  d.ny = 5;  // cell centres x = -45, -35, ..., 45; y = -20, ..., 20 (exact in binary)
+  cell_range r = roi_cells(d, -25, -20, 25, 20);  // every edge on a row or column of centres
+  EXPECT_EQ(r.ix0, 2);  // -25
+  EXPECT_EQ(r.ix1, 8);  // 25 (inclusive)
+  EXPECT_EQ(r.iy0, 0);
+  EXPECT_EQ(r.iy1, 5);
+  r = roi_cells(d, 15, -20, 15, 20);  // a zero-width ROI through one column of centres
+  EXPECT_EQ(r.ix0, 6);
+  EXPECT_EQ(r.ix1, 7);
+  r = roi_cells(d, -45, 0, 45, 0);
+  EXPECT_EQ(r.nx(), 10);
+  EXPECT_EQ(r.iy0, 2);
+  EXPECT_EQ(r.iy1, 3);
+}
+
+// Per-batch counts of a grid whose cell k holds total[k] photons, spread over the batches.
+detector_counts spread_counts(const std::vector<uint64_t>& total, int batches) {
+  detector_counts c;
+  c.cells = int(total.size());
+  c.batches = batches;
+  c.counts.assign(size_t(batches) * total.size(), 0);
+  for (size_t k = 0; k < total.size(); ++k)
+    for (uint64_t i = 0; i < total[k]; ++i) ++c.counts[size_t((i + k) % batches) * total.size() + k];
+  return c;
+}
+
+TEST(uniformity_batches, warns_when_the_dimmest_roi_cell_holds_under_25_photons) {
+  // README: "a detector whose dimmest cell holds under 25 photons gets a warning".
+  const std::vector<uint64_t> bp(16, 1000);
+  for (uint64_t dim : {0, 1, 4, 5, 24, 25, 26, 400}) {
+    std::vector<uint64_t> total(16, 1000);
+    total[5] = dim;  // inside the 2 x 2 ROI of a 4 x 4 grid
+    total[0] = 3;    // outside it: never counts
+    const auto u = uniformity_from_batches(spread_counts(total, 16), 4, bp, {1, 1, 3, 3});
+    if (dim < 25) {
+      EXPECT_NE(u.warning.find("the dimmest cell holds " + std::to_string(dim) + " photons (< 25)"),
+                std::string::npos) << dim << ": '" << u.warning << "'";
+    } else {
+      EXPECT_EQ(u.warning, "") << dim;
+    }
+  }
+  // The whole grid: the dark corner cell is the dimmest.
+  std::vector<uint64_t> total(16, 1000);
+  total[0] = 24;
+  EXPECT_NE(uniformity_from_batches(spread_counts(total, 16), 4, bp, full_grid(4, 4)).warning, "");
+  total[0] = 25;
+  EXPECT_EQ(uniformity_from_batches(spread_counts(total, 16), 4, bp, full_grid(4, 4)).warning, "");
+}
+
 TEST(uniformity_metrics, unlit_grid_is_nan_and_fails_targets) {
   const auto m = uniformity_metrics(std::vector<double>(4, 0.0), 2, full_grid(2, 2));
   for (double x : m) EXPECT_TRUE(std::isnan(x));
@@ -120,41 +229,94 @@ TEST(loss_breakdown, fractions_with_binomial_errors) {
   EXPECT_DOUBLE_EQ(j["escaped"]["fraction"].get<double>(), 0.0);
 }
 
-// A synthetic forward run: N photons binned on an nx x ny grid with cell probabilities p,
-// photon i in batch i % B -- the statistics of the forward tracer's histogram.
+// A synthetic forward run: N photons binned on a grid with cell probabilities proportional
+// to p, photon i in batch i % B -- the statistics of the forward tracer's histogram. Each
+// batch's counts are multinomial, drawn as chained binomials (cells x batches draws instead
+// of one draw per photon).
 detector_counts synthetic_run(const std::vector<double>& p, uint64_t n, int batches,
                               std::mt19937_64& rng) {
   detector_counts c;
   c.cells = int(p.size());
   c.batches = batches;
   c.counts.assign(size_t(batches) * p.size(), 0);
-  std::discrete_distribution<int> cell(p.begin(), p.end());
-  for (uint64_t i = 0; i < n; ++i) ++c.counts[(i % batches) * p.size() + cell(rng)];
+  double total = 0.0;
+  for (double x : p) total += x;
+  for (int b = 0; b < batches; ++b) {
+    uint64_t left = n / batches + (uint64_t(b) < n % batches ? 1 : 0);
+    double rest = total;  // probability mass of the cells not drawn yet
+    for (size_t k = 0; k < p.size() && left > 0; ++k) {
+      uint64_t x = left;
+      if (k + 1 < p.size())
+        x = std::binomial_distribution<uint64_t>(left, std::min(1.0, p[k] / rest))(rng);
+      c.counts[size_t(b) * p.size() + k] = x;
+      left -= x;
+      rest -= p[k];
+    }
+  }
   return c;
 }
 
-// Variance-ratio check: s^2 / sigma^2 ~ chi2(R-1) when sigma is the true standard error.
-// cases: how many such checks the test function makes (Bonferroni).
-void expect_spread_matches(const std::vector<std::vector<double>>& values,
-                           const std::vector<std::vector<double>>& stderrs, int cases = 1) {
-  const int metrics = int(values.size());
-  const double alpha = test::false_alarm / (metrics * cases);
-  for (int i = 0; i < metrics; ++i) {
-    const double R = double(values[i].size());
-    double mean = 0.0, se2 = 0.0;
-    for (size_t r = 0; r < values[i].size(); ++r) {
-      mean += values[i][r] / R;
-      se2 += stderrs[i][r] * stderrs[i][r] / R;
+// Values and reported standard errors of every metric over repeated runs of one case.
+struct metric_runs {
+  std::vector<std::vector<double>> value, se2;
+  metric_runs() : value(uniformity_metric_count), se2(uniformity_metric_count) {}
+  void add(const uniformity_result& u) {
+    for (int i = 0; i < uniformity_metric_count; ++i) {
+      value[i].push_back(u.metrics[i].value);
+      se2[i].push_back(u.metrics[i].stderr_ * u.metrics[i].stderr_);
     }
-    double ss = 0.0;
-    for (double v : values[i]) ss += (v - mean) * (v - mean);
-    const double chi2 = ss / se2;
-    const double p_upper = test::chi_square_p_value(chi2, int(R) - 1);
-    const double p_two = 2.0 * std::min(p_upper, 1.0 - p_upper);
-    EXPECT_GT(p_two, alpha) << uniformity_metric_names[i] << ": spread over runs "
-                            << std::sqrt(ss / (R - 1)) << ", mean reported stderr "
-                            << std::sqrt(se2) << " (chi2 " << chi2 << ", dof " << R - 1 << ")";
   }
+};
+
+// Calibration of reported standard errors against the spread over runs, as the log ratio
+// L = log(reported / actual) = 0.5 log(mean se^2 / s^2) with its Monte Carlo standard error
+// from the per-run influence values 0.5 (se_r^2 / mean se^2 - (v_r - mean)^2 / s^2) (delta
+// method). This needs no normality: the fourth moment of a min-based metric and the noise
+// of the reported errors (and their correlation with the value) are in the influence values.
+struct calibration {
+  double log_ratio = 0.0, sd = 0.0;
+  double ratio() const { return std::exp(log_ratio); }
+};
+struct case_calibration {
+  std::array<calibration, uniformity_metric_count> metric;
+  calibration pooled;  // mean over the metrics, its sd from the per-run mean influence
+};
+case_calibration calibrate(const metric_runs& m) {
+  case_calibration c;
+  const size_t R = m.value[0].size();
+  std::vector<double> pooled_influence(R, 0.0);
+  for (int i = 0; i < uniformity_metric_count; ++i) {
+    double mean = 0.0, b = 0.0;
+    for (size_t r = 0; r < R; ++r) mean += m.value[i][r] / R, b += m.se2[i][r] / R;
+    double a = 0.0;
+    for (double v : m.value[i]) a += (v - mean) * (v - mean) / (R - 1);
+    std::vector<double> d(R);
+    double dm = 0.0, dv = 0.0;
+    for (size_t r = 0; r < R; ++r) {
+      d[r] = 0.5 * (m.se2[i][r] / b - (m.value[i][r] - mean) * (m.value[i][r] - mean) / a);
+      dm += d[r] / R;
+      pooled_influence[r] += d[r] / uniformity_metric_count;
+    }
+    for (double x : d) dv += (x - dm) * (x - dm) / (R - 1);
+    c.metric[i] = {0.5 * std::log(b / a), std::sqrt(dv / R)};
+    c.pooled.log_ratio += c.metric[i].log_ratio / uniformity_metric_count;
+  }
+  double pm = 0.0, pv = 0.0;
+  for (double x : pooled_influence) pm += x / R;
+  for (double x : pooled_influence) pv += (x - pm) * (x - pm) / (R - 1);
+  c.pooled.sd = std::sqrt(pv / R);
+  return c;
+}
+
+// Passes when the ratio reported / actual stderr is in [lo, hi] (the estimator's systematic
+// range) up to Monte Carlo noise at z.
+void expect_ratio_in(const calibration& c, double lo, double hi, double z, const std::string& what) {
+  EXPECT_GE(c.log_ratio + z * c.sd, std::log(lo))
+      << what << ": reported / actual stderr " << c.ratio() << " (Monte Carlo sd of its log "
+      << c.sd << "), systematic range [" << lo << ", " << hi << "]";
+  EXPECT_LE(c.log_ratio - z * c.sd, std::log(hi))
+      << what << ": reported / actual stderr " << c.ratio() << " (Monte Carlo sd of its log "
+      << c.sd << "), systematic range [" << lo << ", " << hi << "]";
 }
 
 // A grid with a gradient and a distinct dimmest and brightest cell, so the metrics are smooth
@@ -170,7 +332,7 @@ std::vector<double> gradient_grid(int nx, int ny) {
 
 // Cell probabilities of three regimes: smooth (gradient_grid); evenly lit (min and max over
 // many equal cells: the jackknife overstated their errors ~2x here); a point source 100 mm
-// over a 400 mm plane (four equal dim corners with few photons each, a peaked centre).
+// over a 240 mm plane (four equal dim corners with about 30 photons each, a peaked centre).
 struct grid_case {
   const char* name;
   int nx;
@@ -178,57 +340,125 @@ struct grid_case {
   std::vector<double> p;
 };
 std::vector<grid_case> grid_cases() {
-  std::vector<double> point(400);
-  for (int iy = 0; iy < 20; ++iy)
-    for (int ix = 0; ix < 20; ++ix) {
-      const double x = -190 + 20 * ix, y = -190 + 20 * iy;
-      point[size_t(iy) * 20 + ix] = std::pow(x * x + y * y + 1e4, -1.5);  // cos / r^2
+  std::vector<double> point(144);
+  for (int iy = 0; iy < 12; ++iy)
+    for (int ix = 0; ix < 12; ++ix) {
+      const double x = -110 + 20 * ix, y = -110 + 20 * iy;
+      point[size_t(iy) * 12 + ix] = std::pow(x * x + y * y + 1e4, -1.5);  // cos / r^2
     }
   return {{"gradient", 6, 60000, gradient_grid(6, 6)},
           {"even", 10, 60000, std::vector<double>(100, 1.0)},
-          {"point", 20, 15000, point}};
+          {"point", 12, 15000, point}};
 }
 
-TEST(uniformity_batches, split_sample_errors_match_spread_over_seeds) {
-  const int runs = 100, batches = 16;
+// Systematic ranges of reported / actual stderr. The split-sample estimate is conservative
+// by design: max(0, v_half - v_quarter) adds the positive part of that difference's noise,
+// -3 % to +13 % per metric on these grids (about +3 % pooled over the metrics, +1 % to +8 %
+// by case over seeds); where a few cells compete for the minimum the extrapolation falls short
+// by up to 10 %. Pooled over the five metrics a case is allowed [0.95, 1.12]: at 600 runs the
+// Monte Carlo sd of the pooled log ratio is about 0.02, so errors scaled by 0.8 or 1.25 are
+// rejected (by at least one case) with probability > 0.999. Each metric alone: [0.9, 1.15],
+// sd about 0.04 (this only catches a single metric whose errors are off by 30 % or more).
+constexpr double split_pooled_lo = 0.95, split_pooled_hi = 1.12;
+constexpr double split_metric_lo = 0.9, split_metric_hi = 1.15;
+
+TEST(uniformity_batches, split_sample_errors_are_calibrated_against_the_spread_over_runs) {
+  const int runs = 600, batches = 16;
   const auto cases = grid_cases();
+  const int checks = int(cases.size()) * (1 + uniformity_metric_count);
   for (const grid_case& g : cases) {
     SCOPED_TRACE(g.name);
     const int nx = g.nx, ny = int(g.p.size()) / nx;
-    std::mt19937_64 rng(test::test_seed());
-    std::vector<std::vector<double>> v(uniformity_metric_count), se(uniformity_metric_count);
+    std::mt19937_64 rng(hash_combine(test::test_seed(), uint64_t(nx)));
     std::vector<uint64_t> bp(batches, g.photons / batches);
-    for (int r = 0; r < runs; ++r) {
-      const auto u = uniformity_from_batches(synthetic_run(g.p, g.photons, batches, rng), nx, bp,
-                                             full_grid(nx, ny));
-      for (int i = 0; i < uniformity_metric_count; ++i) {
-        v[i].push_back(u.metrics[i].value);
-        se[i].push_back(u.metrics[i].stderr_);
-      }
-    }
-    expect_spread_matches(v, se, int(cases.size()));
+    metric_runs m;
+    for (int r = 0; r < runs; ++r)
+      m.add(uniformity_from_batches(synthetic_run(g.p, g.photons, batches, rng), nx, bp,
+                                    full_grid(nx, ny)));
+    const case_calibration c = calibrate(m);
+    std::printf("  %-8s pooled %.3f (sd of log %.4f); per metric", g.name, c.pooled.ratio(), c.pooled.sd);
+    for (const calibration& x : c.metric) std::printf(" %.3f", x.ratio());
+    std::printf("\n");
+    expect_ratio_in(c.pooled, split_pooled_lo, split_pooled_hi, test::z_bound(checks),
+                    std::string(g.name) + " pooled");
+    for (int i = 0; i < uniformity_metric_count; ++i)
+      expect_ratio_in(c.metric[i], split_metric_lo, split_metric_hi, test::z_bound(checks),
+                      std::string(g.name) + " " + uniformity_metric_names[i]);
   }
 }
 
-TEST(uniformity_cells, bootstrap_errors_match_spread_over_seeds) {
-  const int nx = 6, ny = 6, runs = 100;
-  const auto p = gradient_grid(nx, ny);
-  std::mt19937_64 rng(test::test_seed());
-  std::normal_distribution<double> z;
-  std::vector<std::vector<double>> v(uniformity_metric_count), se(uniformity_metric_count);
-  for (int r = 0; r < runs; ++r) {
-    std::vector<estimate> cells(p.size());
-    for (size_t k = 0; k < p.size(); ++k) {
-      const double sigma = 0.02 * p[k];
-      cells[k] = {p[k] + sigma * z(rng), sigma};
+TEST(uniformity_batches, half_quarter_extrapolation_is_exact_on_four_batches) {
+  // Two cells, four batches, chosen so that every partition gives the same answer and the
+  // estimator is known exactly. Batches 1-3 hold (3, 6) photons, batch 4 holds (5, 4).
+  // min_over_max of a sum of batches: 0.5 for batches from 1-3 alone, 0.8 for any group that
+  // holds batch 4 (8/10 for a pair, 4/5 alone): the minimum switches cell.
+  //   halves (every pairing puts batch 4 with one other): values 0.8 and 0.5, sample
+  //     variance 0.045, times per / B = 1/2: v_half = 0.0225
+  //   quarters (single batches): 0.5, 0.5, 0.5, 0.8, sample variance 0.0225, times 1/4:
+  //     v_quarter = 0.005625
+  //   var = v_half + max(0, v_half - v_quarter) = 0.039375
+  detector_counts c;
+  c.cells = 2;
+  c.batches = 4;
+  c.counts = {3, 6, 3, 6, 3, 6, 5, 4};
+  const cell_range roi = full_grid(2, 1);
+  const auto u = uniformity_from_batches(c, 2, {9, 9, 9, 9}, roi);
+  EXPECT_DOUBLE_EQ(u.metrics[0].value, 14.0 / 22);  // (3 * 3 + 5) / (3 * 6 + 4)
+  EXPECT_NEAR(u.metrics[0].stderr_, std::sqrt(0.039375), 1e-12);
+  // nine_point and thirteen_point sample both cells of a 2 x 1 grid: the same metric.
+  EXPECT_NEAR(u.metrics[3].stderr_, std::sqrt(0.039375), 1e-12);
+  EXPECT_NEAR(u.metrics[4].stderr_, std::sqrt(0.039375), 1e-12);
+
+  // Quarter variance above the half variance: no extrapolation (the max(0, .) clamp).
+  // Batches 1-3 (1, 2), batch 4 (5, 1): 0.5 without batch 4, (6, 3) -> 0.5 for a pair with it,
+  // 0.2 for batch 4 alone. v_half = 0, v_quarter = 0.09 / 16: var = 0.
+  c.counts = {1, 2, 1, 2, 1, 2, 5, 1};
+  const auto w = uniformity_from_batches(c, 2, {3, 3, 3, 3}, roi);
+  EXPECT_DOUBLE_EQ(w.metrics[0].value, 7.0 / 8);  // (8, 7)
+  EXPECT_NEAR(w.metrics[0].stderr_, 0.0, 1e-12);
+}
+
+TEST(uniformity_cells, bootstrap_errors_are_calibrated_against_the_spread_over_runs) {
+  // Cells drawn as independent normals with known standard errors (as sppm and path cells
+  // are, up to kernel correlations), the bootstrap's errors against the spread over runs.
+  // Smooth metrics on two gradient grids (errors 2 % of the value, and Poisson-like errors
+  // proportional to its square root), the dimmest and brightest cells well apart from the
+  // next, so the bootstrap has no systematic error beyond its 200 replicates: range
+  // [0.95, 1.05] pooled and [0.9, 1.1] per metric. At 600 runs the sd of the pooled log
+  // ratio is about 0.02: errors scaled by 0.8 or 1.25 are rejected with probability > 0.999.
+  const int runs = 600;
+  struct cell_case {
+    const char* name;
+    int nx;
+    std::vector<double> mean, sigma;
+  };
+  std::vector<cell_case> cases(2);
+  cases[0] = {"gradient", 6, gradient_grid(6, 6), {}};
+  for (double p : cases[0].mean) cases[0].sigma.push_back(0.02 * p);
+  cases[1] = {"poisson", 8, gradient_grid(8, 8), {}};
+  for (double p : cases[1].mean) cases[1].sigma.push_back(0.03 * std::sqrt(p));
+  const int checks = int(cases.size()) * (1 + uniformity_metric_count);
+  for (const cell_case& g : cases) {
+    SCOPED_TRACE(g.name);
+    std::mt19937_64 rng(hash_combine(test::test_seed(), uint64_t(g.nx)));
+    std::normal_distribution<double> z;
+    metric_runs m;
+    for (int r = 0; r < runs; ++r) {
+      std::vector<estimate> cells(g.mean.size());
+      for (size_t k = 0; k < cells.size(); ++k)
+        cells[k] = {g.mean[k] + g.sigma[k] * z(rng), g.sigma[k]};
+      m.add(uniformity_from_cells(cells, g.nx, full_grid(g.nx, int(cells.size()) / g.nx),
+                                  uint64_t(r) + 1));
     }
-    const auto u = uniformity_from_cells(cells, nx, full_grid(nx, ny), uint64_t(r) + 1);
-    for (int i = 0; i < uniformity_metric_count; ++i) {
-      v[i].push_back(u.metrics[i].value);
-      se[i].push_back(u.metrics[i].stderr_);
-    }
+    const case_calibration c = calibrate(m);
+    std::printf("  %-8s pooled %.3f (sd of log %.4f); per metric", g.name, c.pooled.ratio(), c.pooled.sd);
+    for (const calibration& x : c.metric) std::printf(" %.3f", x.ratio());
+    std::printf("\n");
+    expect_ratio_in(c.pooled, 0.95, 1.05, test::z_bound(checks), std::string(g.name) + " pooled");
+    for (int i = 0; i < uniformity_metric_count; ++i)
+      expect_ratio_in(c.metric[i], 0.9, 1.1, test::z_bound(checks),
+                      std::string(g.name) + " " + uniformity_metric_names[i]);
   }
-  expect_spread_matches(v, se);
 }
 
 }  // namespace

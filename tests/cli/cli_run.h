@@ -2,7 +2,9 @@
 #pragma once
 
 #include <filesystem>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace lg::test {
 
@@ -16,5 +18,14 @@ command_result run_lightguide(const std::string& args);
 
 // An empty directory under the temporary directory, named after the test.
 std::filesystem::path fresh_dir(const std::string& prefix, const std::string& name);
+
+// Decodes an 8-bit greyscale, RGB or RGBA, non-interlaced PNG (what Chromium and lightguide
+// write) into RGBA pixels, row 0 at the top (greyscale g as r = g = b = g).
+struct image {
+  int w = 0, h = 0;
+  std::vector<uint32_t> rgba;
+  int grey(int x, int y) const { return int(rgba[size_t(y) * w + x] >> 24); }
+};
+image decode_png(const std::string& file_bytes);
 
 }  // namespace lg::test

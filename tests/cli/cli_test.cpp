@@ -48,6 +48,20 @@ std::vector<fs::path> examples() {
   return v;
 }
 
+// Results are written under temporary names (".NAME.tmpPID", "NAME.partial.exr",
+// "NAME.partial.png") and renamed into place: none may be left in the directory.
+void expect_no_temporaries(const fs::path& dir) {
+  size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    EXPECT_EQ(n.find(".tmp"), std::string::npos) << e.path();
+    EXPECT_EQ(n.find(".partial."), std::string::npos) << e.path();
+    EXPECT_NE(n[0], '.') << e.path();
+    ++files;
+  }
+  EXPECT_GE(files, 3u) << dir << ": summary.json, report.html and timing.json at least";
+}
+
 class example_run : public ::testing::TestWithParam<fs::path> {};
 
 TEST_P(example_run, runs_with_closed_ledger_and_complete_outputs) {
@@ -110,6 +124,7 @@ TEST_P(example_run, runs_with_closed_ledger_and_complete_outputs) {
     EXPECT_EQ(rows, cells);
     EXPECT_NEAR(total / rows, d["mean_lux"].get<double>(), 1e-6 * (1.0 + d["mean_lux"].get<double>()));
   }
+  expect_no_temporaries(out);
 }
 
 INSTANTIATE_TEST_SUITE_P(examples, example_run, ::testing::ValuesIn(examples()),
@@ -155,27 +170,50 @@ int run_and_signal(const std::vector<std::string>& args, int sig, int delay_ms) 
   return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
 }
 
-TEST(cli, interrupted_run_writes_complete_false_results_and_exits_130) {
-  const fs::path spec = fs::path(LIGHTGUIDE_EXAMPLES) / "pmma_rod_led.json";
-  for (const auto& [method, sig] : {std::pair{"forward", SIGINT}, std::pair{"sppm", SIGTERM}}) {
-    const fs::path dir = fresh_dir(std::string("interrupt_") + method);
-    fs::create_directories(dir);
-    json j = read_json(spec);
-    j["solver"] = {{"method", method}, {"photons", 2'000'000'000}};
-    if (std::string(method) == "sppm") j["solver"] = {{"passes", 100000}, {"photons_per_pass", 20000}};
-    std::ofstream(dir / "spec.json") << j.dump();
-    const fs::path out = dir / "results";
-    EXPECT_EQ(run_and_signal({"run", (dir / "spec.json").string(), "-o", out.string(), "-q"}, sig, 1500), 130)
-        << method;
-    const json s = read_json(out / "summary.json");
-    EXPECT_FALSE(s["complete"].get<bool>()) << method;
-    EXPECT_TRUE(s["ledger"]["closes"].get<bool>()) << method;
-    EXPECT_GT(s["photons"].get<uint64_t>(), 0u) << method;
+struct interrupted {
+  const char* name;
+  const char* example;
+  json solver;
+  int sig, delay_ms;
+};
+
+void expect_interrupted_run_is_complete_false(const interrupted& run_case) {
+  const std::string method = run_case.name;
+  const fs::path dir = fresh_dir(std::string("interrupt_") + method);
+  fs::create_directories(dir);
+  json j = read_json(fs::path(LIGHTGUIDE_EXAMPLES) / run_case.example);
+  j["solver"] = run_case.solver;
+  std::ofstream(dir / "spec.json") << j.dump();
+  const fs::path out = dir / "results";
+  EXPECT_EQ(run_and_signal({"run", (dir / "spec.json").string(), "-o", out.string(), "-q"}, run_case.sig,
+                           run_case.delay_ms), 130)
+      << method;
+  const json s = read_json(out / "summary.json");
+  EXPECT_FALSE(s["complete"].get<bool>()) << method;
+  EXPECT_TRUE(s["ledger"]["closes"].get<bool>()) << method;
+  EXPECT_GT(s["photons"].get<uint64_t>(), 0u) << method;
+  if (method == "camera") {
+    for (const char* f : {"eye.csv", "eye.exr", "eye.png"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  } else {
     EXPECT_TRUE(fs::exists(out / "exit.csv")) << method;
-    // No temporary files are left behind.
-    for (const auto& e : fs::directory_iterator(out))
-      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   }
+  // No temporary files are left behind.
+  expect_no_temporaries(out);
+}
+
+TEST(cli, interrupted_run_writes_complete_false_results_and_exits_130) {
+  expect_interrupted_run_is_complete_false(
+      {"forward", "pmma_rod_led.json", {{"method", "forward"}, {"photons", 2'000'000'000}}, SIGINT, 1500});
+  expect_interrupted_run_is_complete_false(
+      {"sppm", "pmma_rod_led.json", {{"method", "sppm"}, {"passes", 100000}, {"photons_per_pass", 20000}},
+       SIGTERM, 1500});
+}
+
+TEST(cli, interrupted_camera_run_writes_its_images_and_no_temporaries) {
+  // A camera's EXR and PNG are written under .partial. names and renamed.
+  expect_interrupted_run_is_complete_false(
+      {"camera", "pmma_rod_viewer.json", {{"method", "sppm"}, {"passes", 100000}, {"photons_per_pass", 5000}},
+       SIGINT, 1000});
 }
 
 TEST(cli, bad_spec_exits_2_names_pointer_and_writes_nothing) {

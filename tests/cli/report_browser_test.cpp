@@ -9,7 +9,6 @@
 // LIGHTGUIDE_NO_BROWSER=1 is set (then it is skipped).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <zlib.h>
 
 #include <cstdint>
 #include <cstdlib>
@@ -44,74 +43,8 @@ std::string read_all(const fs::path& p) {
   return s.str();
 }
 
-// Decodes an 8-bit RGB or RGBA, non-interlaced PNG (what Chromium writes) into RGBA pixels.
-struct image {
-  int w = 0, h = 0;
-  std::vector<uint32_t> rgba;
-};
-image decode_png(const std::string& f) {
-  const auto be32 = [&](size_t i) {
-    return uint32_t(uint8_t(f[i])) << 24 | uint32_t(uint8_t(f[i + 1])) << 16 |
-           uint32_t(uint8_t(f[i + 2])) << 8 | uint32_t(uint8_t(f[i + 3]));
-  };
-  if (f.size() < 33 || f.compare(1, 3, "PNG") != 0) throw std::runtime_error("not a PNG");
-  image im;
-  int channels = 0;
-  std::string idat;
-  for (size_t i = 8; i + 8 <= f.size();) {
-    const uint32_t len = be32(i);
-    const std::string type = f.substr(i + 4, 4);
-    if (type == "IHDR") {
-      im.w = int(be32(i + 8));
-      im.h = int(be32(i + 12));
-      const int depth = uint8_t(f[i + 16]), colour = uint8_t(f[i + 17]),
-                interlace = uint8_t(f[i + 20]);
-      if (depth != 8 || interlace != 0 || (colour != 2 && colour != 6))
-        throw std::runtime_error("unsupported PNG layout");
-      channels = colour == 2 ? 3 : 4;
-    } else if (type == "IDAT") {
-      idat += f.substr(i + 8, len);
-    }
-    i += 12 + len;
-  }
-  const size_t stride = size_t(im.w) * channels;
-  std::vector<uint8_t> raw((stride + 1) * im.h);
-  uLongf n = raw.size();
-  if (uncompress(raw.data(), &n, reinterpret_cast<const Bytef*>(idat.data()), idat.size()) !=
-          Z_OK ||
-      n != raw.size())
-    throw std::runtime_error("PNG data does not inflate");
-  // Undo the per-row filters (PNG spec section 9).
-  std::vector<uint8_t> prev(stride, 0), row(stride);
-  im.rgba.reserve(size_t(im.w) * im.h);
-  for (int y = 0; y < im.h; ++y) {
-    const uint8_t filter = raw[y * (stride + 1)];
-    const uint8_t* in = &raw[y * (stride + 1) + 1];
-    for (size_t x = 0; x < stride; ++x) {
-      const int a = x >= size_t(channels) ? row[x - channels] : 0, b = prev[x],
-                c = x >= size_t(channels) ? prev[x - channels] : 0;
-      int pred = 0;
-      if (filter == 1)
-        pred = a;
-      else if (filter == 2)
-        pred = b;
-      else if (filter == 3)
-        pred = (a + b) / 2;
-      else if (filter == 4) {
-        const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
-        pred = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
-      }
-      row[x] = uint8_t(in[x] + pred);
-    }
-    for (int x = 0; x < im.w; ++x) {
-      const uint8_t* p = &row[size_t(x) * channels];
-      im.rgba.push_back(uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 |
-                        (channels == 4 ? p[3] : 255));
-    }
-    prev = row;
-  }
-  return im;
-}
+using lg::test::decode_png;
+using lg::test::image;
 
 // Lines of Chromium's log that are its own environment noise in a container, not the page's.
 bool harmless(const std::string& line) {

@@ -27,23 +27,27 @@ std::string read_text(const fs::path& p) {
 json read_json(const fs::path& p) { return json::parse(read_text(p)); }
 
 // The PMMA rod example with a smaller solver setting, written into dir.
-fs::path small_spec(const fs::path& dir, const json& solver) {
-  json j = read_json(fs::path(LIGHTGUIDE_EXAMPLES) / "pmma_rod_led.json");
+fs::path small_spec(const fs::path& dir, const json& solver,
+                    const std::string& example = "pmma_rod_led.json") {
+  json j = read_json(fs::path(LIGHTGUIDE_EXAMPLES) / example);
   j["solver"] = solver;
   fs::create_directories(dir);
   std::ofstream(dir / "spec.json") << j.dump(2);
   return dir / "spec.json";
 }
 
+// extra: options of the interrupted run only; both: options of both runs (the overrides a
+// resume must take from the checkpoint, as it refuses them on its own command line).
 void expect_resume_matches_uninterrupted(const json& solver, const std::string& name,
-                                         const std::string& extra) {
+                                         const std::string& extra, const std::string& both = "",
+                                         const std::string& example = "pmma_rod_led.json") {
   const fs::path dir = lg::test::fresh_dir("resume", name);
-  const fs::path spec = small_spec(dir, solver);
+  const fs::path spec = small_spec(dir, solver, example);
   const fs::path whole = dir / "whole", parts = dir / "parts";
-  auto r = run_lightguide("run " + spec.string() + " -o " + whole.string() + " -q");
+  auto r = run_lightguide("run " + spec.string() + " -o " + whole.string() + " -q" + both);
   ASSERT_EQ(r.code, 0) << r.out;
 
-  r = run_lightguide("run " + spec.string() + " -o " + parts.string() + " -q --stop-after 2" + extra);
+  r = run_lightguide("run " + spec.string() + " -o " + parts.string() + " -q --stop-after 2" + extra + both);
   ASSERT_EQ(r.code, 130) << r.out;
   EXPECT_NE(r.out.find("lightguide run --resume " + parts.string()), std::string::npos) << r.out;
   ASSERT_TRUE(fs::exists(parts / "checkpoint.lgck"));
@@ -62,7 +66,9 @@ void expect_resume_matches_uninterrupted(const json& solver, const std::string& 
   r = run_lightguide("run --resume " + parts.string() + " -q --threads 1");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(read_text(whole / "summary.json"), read_text(parts / "summary.json")) << name;
-  EXPECT_EQ(read_text(whole / "exit.csv"), read_text(parts / "exit.csv")) << name;
+  for (const auto& e : fs::directory_iterator(whole))
+    if (e.path().extension() == ".csv")
+      EXPECT_EQ(read_text(e.path()), read_text(parts / e.path().filename())) << name << " " << e.path();
   EXPECT_FALSE(fs::exists(parts / "checkpoint.lgck")) << "a complete run removes its checkpoint";
 }
 
@@ -70,6 +76,21 @@ TEST(resume, forward_run_stopped_and_resumed_is_byte_identical) {
   // 4 rounds of 65,536 photons; stopped after two.
   expect_resume_matches_uninterrupted({{"method", "forward"}, {"photons", 262144}, {"seed", 7}},
                                       "forward", "");
+}
+
+TEST(resume, run_started_with_photons_and_seed_resumes_with_them) {
+  // README: --resume continues with the "same seed and photon overrides". The spec says 262,144
+  // photons and seed 7; the run is started with 196,608 photons (3 rounds) and seed 9.
+  expect_resume_matches_uninterrupted({{"method", "forward"}, {"photons", 262144}, {"seed", 7}},
+                                      "overrides", "", " --photons 196608 --seed 9",
+                                      "point_over_plane.json");
+  const fs::path dir = fs::temp_directory_path() / "lightguide_resume_overrides";
+  const json s = read_json(dir / "parts" / "summary.json");
+  EXPECT_EQ(s["seed"].get<uint64_t>(), 9u);
+  EXPECT_EQ(s["photons"].get<uint64_t>(), 196608u);
+  EXPECT_EQ(s["resolved_spec"]["solver"]["seed"].get<uint64_t>(), 9u);
+  // The overrides are refused next to --resume (they come from the checkpoint).
+  EXPECT_EQ(run_lightguide("run --resume " + (dir / "parts").string() + " --seed 9").code, 2);
 }
 
 TEST(resume, sppm_run_stopped_and_resumed_is_byte_identical) {

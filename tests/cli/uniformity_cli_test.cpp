@@ -135,6 +135,51 @@ TEST(cli_uniformity, metrics_targets_and_grid_csv) {
   EXPECT_NE(first.find("point"), std::string::npos) << "spec name in the header: " << first;
 }
 
+TEST(cli_uniformity, error_fields_and_the_low_count_warning) {
+  // summary.json: every uniformity metric's "error" is its bound at the run's confidence,
+  // |bias| + z stderr with the normal quantile z (forward: no bias; sppm: the bias of the
+  // metric from the cells' estimated bias). The literal quantiles, not the program's.
+  const auto run_floor = [&](const std::string& name, const json& solver, const json& roi) {
+    const fs::path dir = spec_dir(name);
+    json j = example("point_over_plane.json");
+    j["solver"] = solver;
+    if (!roi.is_null()) j["detectors"][0]["uniformity_roi_mm"] = roi;
+    std::ofstream(dir / "spec.json") << j.dump(2);
+    const auto r = run_lightguide("run " + (dir / "spec.json").string() + " -o " +
+                                  (dir / "out").string() + " --quiet");
+    EXPECT_EQ(r.code, 0) << r.out;
+    std::ifstream in(dir / "out" / "summary.json");
+    return json::parse(in)["detectors"]["floor"]["uniformity"];
+  };
+  const auto expect_errors = [](const json& u, double z, bool biased, const std::string& what) {
+    bool any_bias = false;
+    for (const char* m : {"min_over_max", "min_over_mean", "cv", "nine_point", "thirteen_point"}) {
+      const double se = u[m]["stderr"].get<double>(), bias = u[m]["bias"].get<double>();
+      ASSERT_GT(se, 0.0) << what << " " << m;
+      EXPECT_NEAR(u[m]["error"].get<double>(), std::abs(bias) + z * se, 1e-9 * (std::abs(bias) + z * se))
+          << what << " " << m;
+      if (!biased) EXPECT_EQ(bias, 0.0) << what << " " << m;
+      any_bias = any_bias || bias != 0.0;
+    }
+    if (biased) EXPECT_TRUE(any_bias) << what << ": the sppm cells carry a bias";
+  };
+  const json forward = run_floor("errors_forward", {{"method", "forward"}, {"photons", 40000}, {"seed", 3}},
+                                 json({-50, -50, 50, 50}));
+  expect_errors(forward, 1.959963984540054, false, "forward 95 %");
+  // A central ROI at 40000 photons: its dimmest cell holds about 70 photons, no warning.
+  EXPECT_FALSE(forward.contains("warning")) << forward;
+  const json sppm = run_floor("errors_sppm",
+                              {{"method", "sppm"}, {"passes", 8}, {"photons_per_pass", 5000},
+                               {"confidence", 0.9}, {"seed", 3}}, json());
+  expect_errors(sppm, 1.6448536269514722, true, "sppm 90 %");
+
+  // README: a warning when the dimmest cell holds under 25 photons. 2000 photons on 400
+  // cells: the corners get about 1.
+  const json sparse = run_floor("sparse", {{"method", "forward"}, {"photons", 2000}}, json());
+  ASSERT_TRUE(sparse.contains("warning")) << sparse;
+  EXPECT_NE(sparse["warning"].get<std::string>().find("photons (< 25)"), std::string::npos) << sparse;
+}
+
 TEST(cli_uniformity, roi_and_bad_keys_name_the_pointer) {
   const fs::path dir = spec_dir("roi");
   json j = example("point_over_plane.json");

@@ -4,6 +4,10 @@
 // suite's false-alarm rate with Bonferroni over metrics and scenes. Two scenes: a point source
 // over a plane (sparse dim corners, peaked centre) and a collimated beam filling a plane
 // (evenly lit: min and max over many equal cells, where the old jackknife was 2x too large).
+// This is the plumbing check, end to end through `lightguide run` (20 seeds: it accepts errors
+// from 0.54x to 3x the true ones). The calibration with power (rejecting 0.8x and 1.25x)
+// is in-process: tests/analysis/uniformity_test.cpp (600 synthetic runs a case, split-sample
+// and bootstrap errors) and tests/analysis/detector_stats_test.cpp (per-cell stderr_lux).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,7 +23,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr int seeds = 60;
+constexpr int seeds = 20;
 constexpr int scenes = 2;
 const char* metrics[] = {"efficiency", "min_over_max", "min_over_mean",
                          "cv",         "nine_point",   "thirteen_point"};

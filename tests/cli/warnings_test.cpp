@@ -3,6 +3,7 @@
 // by the bounce cap. A clean example warns about nothing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -61,6 +62,29 @@ TEST(warnings, buried_source_dark_detector_and_bounce_cap_are_reported) {
   const json a = read_json(dir / "away" / "summary.json");
   EXPECT_TRUE(has_warning(a, "reached the bounce cap (solver.max_bounces)")) << a["warnings"];
   EXPECT_FALSE(has_warning(a, "lies inside")) << a["warnings"];  // a mirror box is not black
+}
+
+TEST(warnings, an_error_bound_that_is_mostly_bias_is_reported) {
+  // README: a camera mean whose error bound is mostly the estimated bias of density
+  // estimation warns. Classic kernels that barely shrink (alpha 0.99) from a 20 mm, 30 deg
+  // start, looking into the rod: the bias estimate is about 70 % of the bound.
+  const fs::path dir = lg::test::fresh_dir("warnings", "bias");
+  json j = read_json(fs::path(LIGHTGUIDE_EXAMPLES) / "pmma_rod_viewer.json");
+  j["detectors"][0]["pixels"] = {24, 24};
+  j["solver"] = {{"method", "sppm"}, {"passes", 16}, {"photons_per_pass", 1000},
+                 {"kernel_schedule", "classic"}, {"initial_radius_mm", 20}, {"initial_cone_deg", 30},
+                 {"alpha", 0.99}, {"alpha_cone", 0.99}, {"seed", 1}};
+  std::ofstream(dir / "spec.json") << j.dump(2);
+  const auto r = lg::test::run_lightguide("run " + (dir / "spec.json").string() + " -o " +
+                                          (dir / "out").string() + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json s = read_json(dir / "out" / "summary.json");
+  const json& c = s["cameras"]["eye"];
+  const double bias = c["mean_bias_cd_m2"].get<double>(), error = c["mean_error_cd_m2"].get<double>();
+  ASSERT_GT(std::abs(bias), 0.5 * error) << "the scene no longer makes a bias-dominated bound";
+  EXPECT_TRUE(has_warning(s, "camera 'eye' mean: the error bound")) << s["warnings"];
+  EXPECT_TRUE(has_warning(s, "is mostly the estimated bias of density estimation")) << s["warnings"];
+  EXPECT_NE(r.out.find("warning: camera 'eye' mean: the error bound"), std::string::npos) << r.out;
 }
 
 TEST(warnings, a_sound_example_has_none) {

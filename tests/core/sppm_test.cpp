@@ -143,6 +143,34 @@ TEST(sppm, surface_kernels_are_clipped_to_a_narrow_strip) {
                 st.replicates, "strip rho E/pi");
 }
 
+TEST(sppm, a_cone_wider_than_the_source_reports_its_angular_bias) {
+  // A plane mirror (D = 1) shows a 10 mm disc emitter 100 mm away (5.7 degrees) to a camera
+  // looking at its centre; cones of 12 degrees that do not shrink gather its light over four
+  // times its solid angle and read about a quarter of R Le. Spatially the light is uniform,
+  // so the estimated bias must come from the angular kernels (outer minus middle cone) and be
+  // large and negative; and the bound must hold more than the noise.
+  scene s;
+  const double R = 0.9, flux = 10.0, radius = 10.0;
+  const int mirror = s.add_material("mirror", make_mirror(R, 0.0));
+  add_open_surface(s, "mirror", make_rectangle(vec3::Zero(), vec3::UnitZ(), vec3::UnitY(), 200, 200), mirror);
+  s.add_source(make_lambertian_disc(flux, {0, 0, 100}, -vec3::UnitZ(), radius));
+  s.add_camera(make_camera({0, 0, 50}, vec3::Zero(), vec3::UnitY(), 1.0, 2, 2));
+  s.commit();
+  solver_settings st = base_settings(16, 100000);
+  st.replicates = 16;
+  st.max_specular_depth = 1;
+  st.initial_radius_mm = 2.0;
+  st.initial_cone_deg = 12.0;
+  st.alpha = st.alpha_cone = 0.98;
+  const solver_output r = run_solver(s, st);
+  const estimate& m = r.cameras[0].mean;
+  const double exact = R * flux / (pi * radius * radius * 1e-6) / pi;
+  std::printf("  wide cone: %.1f vs exact %.1f cd/m^2, bias %+.1f, bound %.1f\n", m.value, exact, m.bias, m.error);
+  EXPECT_LT(m.value, 0.5 * exact) << "the cones should gather over more than the source";
+  EXPECT_LT(m.bias, -0.5 * m.value) << "the angular bias was not estimated";
+  EXPECT_GT(m.error, -m.bias);
+}
+
 // --- Square mirror tube: each pixel sees R^n M / pi after n reflections ----------------------
 
 struct square_tube {

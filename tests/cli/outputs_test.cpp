@@ -1,0 +1,164 @@
+// What `lightguide run` writes, read back: the EXR maps and images hold the CSV's values with
+// the top row up (a detector's +y edge, a camera image's top), the PNG preview is the
+// documented tone map (99th percentile to white, sRGB gamma), and a failure that is not a bad
+// spec exits 1 and writes nothing.
+#include <OpenEXR/ImfArray.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/cli/cli_run.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A single-channel EXR ("Y") as row-major floats, row 0 first as stored (the image top).
+struct exr_image {
+  int w = 0, h = 0;
+  std::vector<float> v;
+  float at(int x, int y) const { return v[size_t(y) * w + x]; }
+};
+exr_image read_exr(const fs::path& p) {
+  Imf::InputFile file(p.c_str());
+  const auto dw = file.header().dataWindow();
+  exr_image im;
+  im.w = dw.max.x - dw.min.x + 1;
+  im.h = dw.max.y - dw.min.y + 1;
+  EXPECT_NE(file.header().channels().findChannel("Y"), nullptr) << p;
+  im.v.resize(size_t(im.w) * im.h);
+  Imf::FrameBuffer fb;
+  fb.insert("Y", Imf::Slice(Imf::FLOAT,
+                            reinterpret_cast<char*>(im.v.data() - dw.min.x - size_t(dw.min.y) * im.w),
+                            sizeof(float), sizeof(float) * size_t(im.w)));
+  file.setFrameBuffer(fb);
+  file.readPixels(dw.min.y, dw.max.y);
+  return im;
+}
+
+// The numeric rows of a results CSV (comment lines and the header skipped).
+std::vector<std::vector<double>> csv_numbers(const fs::path& p) {
+  std::istringstream in(read_text(p));
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#' || !(std::isdigit(uint8_t(line[0])) || line[0] == '-')) continue;
+    std::vector<double> r;
+    std::istringstream s(line);
+    for (std::string f; std::getline(s, f, ',');) r.push_back(std::stod(f));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+TEST(cli, exr_and_png_hold_the_values_with_the_top_row_up) {
+  // A disc emitter facing down, 15 mm off the axis towards +y, over a floor detector; a
+  // camera on the floor looks straight up at it with up = +y, so the disc is in the image's
+  // upper half and the floor is lit most towards its +y edge.
+  const fs::path dir = lg::test::fresh_dir("outputs", "images");
+  const json spec = {
+      {"name", "disc over a floor, seen from below"},
+      {"geometry", json::array()},
+      {"sources", {{{"type", "lambertian_disc"}, {"flux_lm", 100}, {"center", {0, 15, 100}},
+                    {"normal", {0, 0, -1}}, {"radius", 10}}}},
+      {"detectors",
+       {{{"id", "floor"}, {"type", "irradiance_plane"}, {"center", {0, 0, 0}},
+         {"normal", {0, 0, 1}}, {"size", {200, 200}}, {"cells", {8, 10}}},
+        {{"id", "eye"}, {"type", "luminance_camera"}, {"position", {0, 0, 1}},
+         {"look_at", {0, 0, 100}}, {"up", {0, 1, 0}}, {"fov_deg", 40}, {"pixels", {24, 20}}}}},
+      {"solver", {{"method", "path"}, {"passes", 8}, {"seed", 3}}}};
+  std::ofstream(dir / "spec.json") << spec.dump(2);
+  const auto r = lg::test::run_lightguide("run " + (dir / "spec.json").string() + " -o " +
+                                          (dir / "out").string() + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+
+  // Detector: EXR row 0 is the +y edge; every pixel is its CSV cell (as a float).
+  const auto cells = csv_numbers(dir / "out" / "floor.csv");
+  ASSERT_EQ(cells.size(), 80u);
+  const exr_image map = read_exr(dir / "out" / "floor.exr");
+  ASSERT_EQ(map.w, 8);
+  ASSERT_EQ(map.h, 10);
+  for (int iy = 0; iy < 10; ++iy)
+    for (int ix = 0; ix < 8; ++ix) {
+      const auto& c = cells[size_t(iy) * 8 + ix];  // rows of the CSV: iy outer, ix inner
+      EXPECT_NEAR(c[0], -87.5 + 25.0 * ix, 1e-9);
+      EXPECT_NEAR(c[1], -90.0 + 20.0 * iy, 1e-9);
+      EXPECT_NEAR(map.at(ix, 9 - iy), c[2], 1e-6 * std::abs(c[2]) + 1e-30)
+          << "cell " << ix << ", " << iy << " (y " << c[1] << " mm)";
+    }
+  double top = 0.0, bottom = 0.0;
+  for (int ix = 0; ix < 8; ++ix) top += map.at(ix, 0), bottom += map.at(ix, 9);
+  EXPECT_GT(top, 1.5 * bottom) << "the +y edge, nearer the disc, is the EXR's top row";
+
+  // Camera: EXR row 0 is the image top (CSV py = 0), the disc in the upper half.
+  const auto pix = csv_numbers(dir / "out" / "eye.csv");
+  ASSERT_EQ(pix.size(), 480u);
+  const exr_image img = read_exr(dir / "out" / "eye.exr");
+  ASSERT_EQ(img.w, 24);
+  ASSERT_EQ(img.h, 20);
+  for (const auto& p : pix)
+    EXPECT_NEAR(img.at(int(p[0]), int(p[1])), p[2], 1e-6 * std::abs(p[2]) + 1e-30)
+        << "pixel " << p[0] << ", " << p[1];
+  double upper = 0.0, lower = 0.0;
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 24; ++x) (y < 10 ? upper : lower) += img.at(x, y);
+  EXPECT_GT(upper, 0.0);
+  EXPECT_EQ(lower, 0.0) << "the disc (y 5-25 mm at 99 mm, 0.05-0.25 of the half height up) is "
+                           "all in the upper half";
+
+  // PNG: 8-bit grey, the same size; white = the 99th percentile of the positive pixels,
+  // then sRGB: 12.92 x up to 0.0031308, else 1.055 x^(1/2.4) - 0.055 (README).
+  const lg::test::image png = lg::test::decode_png(read_text(dir / "out" / "eye.png"));
+  ASSERT_EQ(png.w, 24);
+  ASSERT_EQ(png.h, 20);
+  std::vector<float> positive;
+  for (float v : img.v)
+    if (v > 0.0f) positive.push_back(v);
+  ASSERT_GT(positive.size(), 20u);
+  std::sort(positive.begin(), positive.end());
+  const double white = positive[std::min(positive.size() - 1, size_t(0.99 * positive.size()))];
+  int mid = 0;
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 24; ++x) {
+      const double v = std::clamp(double(img.at(x, y)) / white, 0.0, 1.0);
+      const double g = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+      EXPECT_NEAR(png.grey(x, y), 255.0 * g, 0.5 + 1e-6) << "pixel " << x << ", " << y << ": " << v;
+      if (v > 0.05 && v < 0.7) ++mid;  // where gamma and linear differ by 30 levels or more
+    }
+  EXPECT_GE(mid, 3) << "too few mid-grey pixels to see the gamma";
+  EXPECT_EQ(png.grey(0, 19), 0);
+}
+
+TEST(cli, other_failures_exit_1_and_write_nothing) {
+  // README: exit 1 on any failure that is not a bad spec or bad arguments (2). Here the
+  // output directory cannot be created: its parent is a regular file.
+  const fs::path dir = lg::test::fresh_dir("outputs", "exit1");
+  std::ofstream(dir / "file") << "not a directory";
+  const auto r = lg::test::run_lightguide(
+      "run " + (fs::path(LIGHTGUIDE_EXAMPLES) / "point_over_plane.json").string() + " -o " +
+      (dir / "file" / "out").string() + " --photons 2000 -q");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("error: "), std::string::npos) << r.out;
+  EXPECT_EQ(read_text(dir / "file"), "not a directory");
+  size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1u);
+}
+
+}  // namespace
