@@ -10,6 +10,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLIGHTGUIDE_SANITIZE
 cmake --build build-asan -j"$(nproc)" --target core_tests >> build-asan.log 2>&1 ||
   { tail -n 80 build-asan.log; exit 1; }
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-# The convergence-rate tests and the error-honesty suite run hundreds of passes over many seeds
-# (statistics, not memory): left to the optimised suite.
-./build-asan/tests/core/core_tests --gtest_filter='-sppm.*kernel_rmse*:error_honesty.*'
+# The convergence-rate tests, the error-honesty suite and the scale checks that need millions of
+# photons for their power are statistics, not memory: left to the optimised suite (lighter tests
+# run the same code paths here).
+./build-asan/tests/core/core_tests --gtest_filter='-sppm.*kernel_rmse*:error_honesty.*:sppm.plane_mirror*:sppm.classic_kernels*:sppm.wide_cones*:path_tracer.camera_inside*:path_tracer.light_passes*'
