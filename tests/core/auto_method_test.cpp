@@ -17,10 +17,7 @@ struct point_floor {
   scene s;
   irradiance_detector d;
   double flux = 1000.0, h = 100.0;
-  explicit point_floor(int n = 8) {
-    d.id = "floor";
-    d.width = d.height = 200.0;
-    d.nx = d.ny = n;
+  explicit point_floor(int n = 8) : d(test::square_floor(200.0, n)) {
     s.add_detector(d);
     s.add_source(make_point_source(flux, {0, 0, h}));
     s.commit();
@@ -29,12 +26,7 @@ struct point_floor {
   double solid_angle(double x0, double x1, double y0, double y1) const {
     return test::rect_solid_angle(x0, x1, y0, y1, h);
   }
-  double exact_lux(int cell) const {
-    const double cw = d.width / d.nx;
-    const int ix = cell % d.nx, iy = cell / d.nx;
-    const double x0 = -0.5 * d.width + ix * cw, y0 = -0.5 * d.height + iy * cw;
-    return flux / (4.0 * pi) * solid_angle(x0, x0 + cw, y0, y0 + cw) / (cw * cw * 1e-6);
-  }
+  double exact_lux(int cell) const { return test::point_source_cell_lux(d, cell, flux / (4.0 * pi), h); }
   // Root mean square relative error of the cells against their exact values.
   double rms_relative(const image_estimate& img) const {
     double ss = 0.0;

@@ -185,10 +185,7 @@ TEST(path_tracer, irradiance_under_a_point_source) {
   // E averaged over a cell is I * (solid angle of the cell) / (cell area), exactly. Cells reach
   // 45 degrees off the axis, where the cosine of incidence halves the irradiance.
   scene s;
-  irradiance_detector d;
-  d.id = "floor";
-  d.width = d.height = 200.0;
-  d.nx = d.ny = 8;
+  const irradiance_detector d = test::square_floor(200.0, 8);
   s.add_detector(d);
   const double flux = 1000.0, h = 100.0, I = flux / (4.0 * pi);
   s.add_source(make_point_source(flux, {0, 0, h}));
@@ -198,10 +195,9 @@ TEST(path_tracer, irradiance_under_a_point_source) {
   const solver_output r = run_solver(s, st);
   // Every NEE sample of a point source is exact; the only noise is the sample's position in its
   // cell.
-  const double cw = d.width / d.nx, bound = test::t_bound(d.cell_count() + 1, st.replicates);
+  const double bound = test::t_bound(d.cell_count() + 1, st.replicates);
   for (int k = 0; k < d.cell_count(); ++k) {
-    const double x0 = -0.5 * d.width + (k % d.nx) * cw, y0 = -0.5 * d.height + (k / d.nx) * cw;
-    const double exact = I * test::rect_solid_angle(x0, x0 + cw, y0, y0 + cw, h) / (cw * cw * 1e-6);
+    const double exact = test::point_source_cell_lux(d, k, I, h);
     const estimate& e = r.detectors[0].cells.pixels[size_t(k)];
     EXPECT_NEAR(e.value, exact, bound * e.stderr_ + 1e-9 * exact) << "cell " << k;
   }

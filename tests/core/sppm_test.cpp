@@ -529,10 +529,7 @@ TEST(sppm, detector_irradiance_under_a_point_source_is_exact) {
   // for every cell, edge and corner cells included, where a kernel that is not clipped to the
   // detector would lose up to half (three quarters) of its measure.
   scene s;
-  irradiance_detector d;
-  d.id = "floor";
-  d.width = d.height = 400.0;
-  d.nx = d.ny = 8;
+  const irradiance_detector d = test::square_floor(400.0, 8);
   s.add_detector(d);
   const double flux = 1000.0, h = 100.0, I = flux / (4.0 * pi);
   s.add_source(make_point_source(flux, {0, 0, h}));
@@ -541,12 +538,11 @@ TEST(sppm, detector_irradiance_under_a_point_source_is_exact) {
   st.replicates = 16;
   const solver_output r = run_solver(s, st);
   const int cells = d.cell_count();
-  const double bound = t_bound(cells + 1, st.replicates), cw = d.width / d.nx, ch = d.height / d.ny;
+  const double bound = t_bound(cells + 1, st.replicates);
   double worst = 0.0, edge_dev = 0.0, edge_exact = 0.0;
   for (int k = 0; k < cells; ++k) {
     const int i = k % d.nx, j = k / d.nx;
-    const double x0 = -0.5 * d.width + i * cw, y0 = -0.5 * d.height + j * ch;
-    const double exact = I * rect_solid_angle(x0, x0 + cw, y0, y0 + ch, h) / (cw * ch * 1e-6);
+    const double exact = test::point_source_cell_lux(d, k, I, h);
     const estimate& e = r.detectors[0].cells.pixels[size_t(k)];
     const double tol = bound * e.stderr_ + std::abs(e.bias);
     worst = std::max(worst, std::abs(e.value - exact) / tol);
@@ -570,10 +566,7 @@ TEST(sppm, detector_kernels_are_clipped_to_the_detector_edges) {
   // the detector, the edge cells and the flux stay exact (unclipped, the flux would be 3.4 % low
   // per axis).
   scene s;
-  irradiance_detector d;
-  d.id = "floor";
-  d.width = d.height = 100.0;
-  d.nx = d.ny = 4;
+  const irradiance_detector d = test::square_floor(100.0, 4);
   s.add_detector(d);
   const double flux = 100.0, beam = 75.0, E = flux / (pi * beam * beam * 1e-6);
   s.add_source(make_collimated_disc(flux, {0, 0, 50}, -vec3::UnitZ(), beam, 0.0));

@@ -155,4 +155,18 @@ double rect_solid_angle(double x0, double x1, double y0, double y1, double h) {
   return corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
 }
 
+irradiance_detector square_floor(double side, int n) {
+  irradiance_detector d;
+  d.id = "floor";
+  d.width = d.height = side;
+  d.nx = d.ny = n;
+  return d;
+}
+
+double point_source_cell_lux(const irradiance_detector& d, int k, double I, double h) {
+  const double cw = d.width / d.nx, ch = d.height / d.ny;
+  const double x0 = -0.5 * d.width + (k % d.nx) * cw, y0 = -0.5 * d.height + (k / d.nx) * ch;
+  return I * rect_solid_angle(x0, x0 + cw, y0, y0 + ch, h) / (cw * ch * 1e-6);
+}
+
 }  // namespace lg::test

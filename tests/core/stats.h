@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/detector.h"
 #include "core/math.h"
 
 namespace lg::test {
@@ -55,6 +56,12 @@ double azimuth_fraction(const vec3& v, const vec3& n);
 // Solid angle of the rectangle [x0, x1] x [y0, y1] in the plane z = 0 seen from (0, 0, h): a
 // point source of intensity I puts I times it on the rectangle (exact cell irradiance).
 double rect_solid_angle(double x0, double x1, double y0, double y1, double h);
+
+// A square irradiance detector "floor", side mm wide, of n x n cells, in the plane z = 0.
+irradiance_detector square_floor(double side, int n);
+// Exact mean irradiance (lux) of cell k of detector d under an isotropic point source of
+// intensity I (cd) at height h above its centre: I x the cell's solid angle / its area.
+double point_source_cell_lux(const irradiance_detector& d, int k, double I, double h);
 
 // Seed for the current test: a hash of its full name, optionally mixed with the environment
 // variable LIGHTGUIDE_TEST_SEED (to rerun the suite with other random numbers).
