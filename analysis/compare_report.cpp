@@ -47,7 +47,7 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
   // Parameters of each variant.
   h << "<h2>Variants</h2>\n<table><tr><th>variant</th><th>parameters</th><th>method</"
        "th><th>photons</th>"
-       "<th>seed</th><th>complete</th><th>runtime s</th></tr>\n";
+       "<th>seed</th><th>complete</th><th>runtime s</th><th>status</th></tr>\n";
   for (size_t i : order) {
     const compare_entry& r = runs[i];
     h << "<tr><td>" << html_escape(r.name) << "</td><td style=\"text-align:left\">"
@@ -55,7 +55,8 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
       << "</td><td>" << r.summary.value("photons", uint64_t(0)) << "</td><td>"
       << r.summary.value("seed", uint64_t(0)) << "</td><td>"
       << (r.summary.value("complete", false) ? "yes" : "<b class=\"fail\">no</b>") << "</td><td>"
-      << html_number(r.seconds, "%.2f") << "</td></tr>\n";
+      << html_number(r.seconds, "%.2f") << "</td><td>"
+      << (r.status == "ok" ? "ok" : "<b class=\"fail\">" + html_escape(r.status) + "</b>") << "</td></tr>\n";
   }
   h << "</table>\n";
 
@@ -70,7 +71,8 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
       h << "<tr><td>" << rank + 1 << "</td><td>" << html_escape(r.name) << "</td>";
       const auto& dets = r.summary["detectors"];
       if (!dets.contains(id)) {
-        h << "<td colspan=\"" << uniformity_metric_count + 2 << "\">no such detector</td></tr>\n";
+        h << "<td colspan=\"" << uniformity_metric_count + 2 << "\">"
+          << (r.status == "ok" ? "no such detector" : html_escape(r.status)) << "</td></tr>\n";
         continue;
       }
       const auto& d = dets[id];

@@ -23,6 +23,7 @@ struct compare_entry {
   nlohmann::json summary;  // the run's summary.json
   double seconds = 0.0;
   std::map<std::string, grid_map> maps;  // per detector id, read from the run's ID.csv
+  std::string status = "ok";  // or interrupted, not run, failed (exit N); summary {} without results
 };
 
 // order: indices into runs, best first (the ranking of the printed table).

@@ -1,5 +1,6 @@
 #include "analysis/grid_map.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -54,7 +55,9 @@ grid_map read_grid_csv(const std::string& path, int nx, int ny) {
     try {
       m.x[k % nx] = std::stod(f[0]);
       m.y[k / nx] = std::stod(f[1]);
-      m.cells.push_back({std::stod(f[2]), std::stod(f[3])});
+      // Undefined values (analysis/profile.h csv_number) come back as NaN.
+      const auto value = [](const std::string& x) { return x == "undefined" ? NAN : std::stod(x); };
+      m.cells.push_back({value(f[2]), value(f[3])});
     } catch (const std::exception&) {
       throw std::runtime_error(path + ": malformed row '" + line + "'");
     }

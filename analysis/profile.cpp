@@ -42,6 +42,14 @@ std::array<axis_profile, 2> grid_profiles(const grid_map& m) {
                   [&](int iy, int ix) -> const estimate& { return m.at(ix, iy); })};
 }
 
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "undefined";
+  std::ostringstream s;
+  s.precision(8);
+  s << v;
+  return s.str();
+}
+
 std::string profile_csv(const std::array<axis_profile, 2>& p,
                         const std::vector<std::string>& header_lines) {
   std::ostringstream csv;
@@ -55,8 +63,9 @@ std::string profile_csv(const std::array<axis_profile, 2>& p,
          "axis,position_mm,illuminance_lux,stderr_lux,centre_lux,centre_stderr_lux\n";
   for (const axis_profile& a : p)
     for (size_t i = 0; i < a.position.size(); ++i)
-      csv << a.axis << ',' << a.position[i] << ',' << a.mean[i].value << ',' << a.mean[i].stderr_
-          << ',' << a.centre[i].value << ',' << a.centre[i].stderr_ << '\n';
+      csv << a.axis << ',' << a.position[i] << ',' << csv_number(a.mean[i].value) << ','
+          << csv_number(a.mean[i].stderr_) << ',' << csv_number(a.centre[i].value) << ','
+          << csv_number(a.centre[i].stderr_) << '\n';
   return csv.str();
 }
 

@@ -29,6 +29,10 @@ struct axis_profile {
 // [0] along x (a value per column), [1] along y (a value per row).
 std::array<axis_profile, 2> grid_profiles(const grid_map& m);
 
+// A number for a results CSV (8 significant digits); "undefined" when not finite (e.g. the
+// error of a run stopped after one pass), never nan or inf.
+std::string csv_number(double v);
+
 // The CSV: `#` lines (header_lines first, each without '#', then units), then
 // axis,position_mm,illuminance_lux,stderr_lux,centre_lux,centre_stderr_lux.
 std::string profile_csv(const std::array<axis_profile, 2>& p,

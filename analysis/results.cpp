@@ -1,11 +1,18 @@
 #include "analysis/results.h"
 
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <random>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -18,21 +25,6 @@
 
 namespace lg {
 namespace {
-
-std::string temp_name(const std::string& path) {
-  const auto p = std::filesystem::path(path);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(::getpid())))
-      .string();
-}
-
-void commit_temp(const std::string& tmp, const std::string& path) {
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot write: " + ec.message());
-  }
-}
 
 // What produced a detector's cells, in words for the CSV header.
 std::string estimator_text(const run_record& r, size_t detector) {
@@ -61,28 +53,61 @@ const nlohmann::json& detector_spec_entry(const nlohmann::json& spec, const std:
 }
 
 void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = temp_name(path);
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error(path + ": cannot write");
-    }
+  // The temporary is created exclusively under an unpredictable name and never through a
+  // link (O_EXCL | O_NOFOLLOW), so nothing planted in the folder is followed or overwritten;
+  // rename() then replaces the name itself (a link there is replaced, not followed).
+  const auto p = std::filesystem::path(path);
+  const auto fail = [&](const std::string& tmp, int err) {
+    if (!tmp.empty()) ::unlink(tmp.c_str());
+    throw std::runtime_error(path + ": cannot write: " + std::strerror(err));
+  };
+  static std::atomic<uint64_t> counter{0};
+  std::random_device rd;
+  std::string tmp;
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    char suffix[40];
+    std::snprintf(suffix, sizeof suffix, ".tmp-%d-%08x%08x", int(::getpid()), unsigned(rd()),
+                  unsigned(counter.fetch_add(1)));
+    tmp = (p.parent_path() / ("." + p.filename().string() + suffix)).string();
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && errno != EEXIST) fail("", errno);
   }
-  commit_temp(tmp, path);
+  if (fd < 0) fail("", EEXIST);
+  for (size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      fail(tmp, err);
+    }
+    done += size_t(n);
+  }
+  if (::close(fd) != 0) fail(tmp, errno);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail(tmp, errno);
+}
+
+// A number for summary.json: a non-finite one is null with KEY_reason beside it saying why
+// (nlohmann::json would write NaN and infinity as a bare null).
+static void put_number(nlohmann::json& j, const std::string& key, double v, const char* reason) {
+  if (std::isfinite(v)) {
+    j[key] = v;
+  } else {
+    j[key] = nullptr;
+    j[key + "_reason"] = reason;
+  }
 }
 
 // An estimate as summary.json writes it: value, standard error (noise), estimated bias and
 // the error bound, under the given names.
 static void put_estimate(nlohmann::json& j, const std::string& value_key, const std::string& stem,
                   const std::string& unit, const estimate& e) {
-  j[value_key] = e.value;
-  j[stem + "stderr" + unit] = e.stderr_;
-  j[stem + "bias" + unit] = e.bias;
-  j[stem + "error" + unit] = std::isfinite(e.error) ? nlohmann::json(e.error) : nlohmann::json();
+  const char* spread = "undefined: fewer than 2 independent batches or replicates hold an estimate";
+  put_number(j, value_key, e.value, "undefined: no batch or replicate holds an estimate");
+  put_number(j, stem + "stderr" + unit, e.stderr_, spread);
+  put_number(j, stem + "bias" + unit, e.bias, spread);
+  put_number(j, stem + "error" + unit, e.error, spread);
 }
 
 // The scene's warnings plus what the results show: detectors left dark, photons stopped by
@@ -92,12 +117,21 @@ static nlohmann::json run_warnings(const run_record& r, const run_report& rep) {
   nlohmann::json w = nlohmann::json::array();
   for (const std::string& s : r.warnings) w.push_back(s);
   const photon_ledger& L = r.out.photons.ledger;
-  for (const detector_stats& d : rep.detectors)
-    if (d.flux_lm.value == 0.0 && (L.emitted > 0 || r.method == "path"))
+  for (size_t i = 0; i < rep.detectors.size(); ++i) {
+    const detector_stats& d = rep.detectors[i];
+    if (d.flux_lm.value != 0.0 || !(L.emitted > 0 || r.method == "path")) continue;
+    // Photons that hit it but were gathered by no kernel: not a dark detector.
+    const uint64_t hits = i < r.out.photons.detectors.size() ? r.out.photons.detectors[i].total() : 0;
+    if (hits > 0)
+      w.push_back("detector '" + d.id + "': the kernel estimate is 0 although " + std::to_string(hits) +
+                  " photons reached it (its histogram in summary.json counts them): the kernels "
+                  "are too small to gather them; raise solver.initial_radius_mm or trace more photons");
+    else
       w.push_back("detector '" + d.id + "' received no light" +
                   (L.emitted > 0 ? " from " + std::to_string(L.emitted) + " photons" : "") +
                   ": check its position and that its front side (normal, or a cylinder's "
                   "inside) faces the light");
+  }
   if (L.emitted > 0 && double(L.terminated) > 0.001 * double(L.emitted)) {
     char b[200];
     std::snprintf(b, sizeof b,
@@ -161,9 +195,10 @@ run_report reduce_run(const run_record& r) {
     json j;
     put_estimate(j, "flux_lm", "flux_", "_lm", s.flux_lm);
     put_estimate(j, "efficiency", "efficiency_", "", s.efficiency);
-    j["mean_lux"] = s.mean_lux;
-    j["min_lux"] = s.min_lux;
-    j["max_lux"] = s.max_lux;
+    const char* why = "undefined: a cell's illuminance is not finite";
+    put_number(j, "mean_lux", s.mean_lux, why);
+    put_number(j, "min_lux", s.min_lux, why);
+    put_number(j, "max_lux", s.max_lux, why);
     j["cells"] = {d.nx, d.ny};
     j["size_mm"] = {d.width, d.height};
     j["absorbing"] = d.absorbing;
@@ -200,6 +235,11 @@ run_report reduce_run(const run_record& r) {
     const bool has_photons = t.ledger.emitted > 0;  // not for the path tracer
     detector_stats hist = has_photons ? reduce_detector(d, t.detectors[i], t, r.emitted_lm, r.confidence)
                                       : detector_stats{};
+    if (!has_photons) {  // no photon traced (a run stopped before it started): cells undefined
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      hist.id = d.id;
+      hist.cell_lux.assign(size_t(d.nx) * size_t(d.ny), estimate{nan, nan, nan, nan});
+    }
     json hist_json = detector_json(hist, d);
     if (has_photons) hist_json["photons"] = t.detectors[i].total();
     if (!forward) {
@@ -207,7 +247,8 @@ run_report reduce_run(const run_record& r) {
       detector_stats s = detector_from_cells(d.id, de.cells.pixels, de.flux_lm, r.emitted_lm);
       json j = detector_json(s, d);
       j["estimator"] = de.estimator;
-      if (r.out.method == solver_method::automatic) j["path_share"] = de.path_share;
+      if (r.out.method == solver_method::automatic)
+        put_number(j, "path_share", de.path_share, "undefined: no cell was estimated");
       // sppm: the same photons binned by cell, an independent check of the kernel estimate.
       if (has_photons && r.out.method == solver_method::sppm) j["histogram"] = hist_json;
       uniformity_result u = uniformity_from_cells(s.cell_lux, d.nx, roi, r.seed);
@@ -258,8 +299,8 @@ run_report reduce_run(const run_record& r) {
     } else {
       json j;
       put_estimate(j, "mean_cd_m2", "mean_", "_cd_m2", c.mean);
-      j["min_cd_m2"] = c.min_cd_m2;
-      j["max_cd_m2"] = c.max_cd_m2;
+      put_number(j, "min_cd_m2", c.min_cd_m2, "undefined: no pixel holds a finite luminance");
+      put_number(j, "max_cd_m2", c.max_cd_m2, "undefined: no pixel holds a finite luminance");
       j["pixels"] = {c.width, c.height};
       cameras[c.id] = j;
     }
@@ -281,15 +322,21 @@ run_report reduce_run(const run_record& r) {
       {"cameras", cameras},
       {"resolved_spec", r.resolved_spec},
   };
+  if (L.emitted == 0)
+    rep.summary["ledger_reason"] = "undefined: the run traced no photons (method path traces eye paths only)";
   if (!meters.empty()) rep.summary["meters"] = meters;
   rep.summary["warnings"] = run_warnings(r, rep);
   json solver = {{"passes_done", r.out.passes_done}, {"stopped_by", r.out.stopped_by}};
   if (r.out.method == solver_method::sppm || r.out.method == solver_method::automatic) {
-    solver["kernels"] = {{"initial_radius_mm", r.out.initial_radius_mm},
-                         {"initial_cone_deg", r.out.initial_cone_deg},
-                         {"final_radius_mm", r.out.final_radius_mm},
-                         {"final_cone_deg", r.out.final_cone_deg}};
-    if (r.out.method == solver_method::automatic) solver["camera_path_share"] = r.out.path_share;
+    json k = json::object();
+    const char* none = "undefined: no pass merged photons at an eye point";
+    put_number(k, "initial_radius_mm", r.out.initial_radius_mm, none);
+    put_number(k, "initial_cone_deg", r.out.initial_cone_deg, none);
+    put_number(k, "final_radius_mm", r.out.final_radius_mm, none);
+    put_number(k, "final_cone_deg", r.out.final_cone_deg, none);
+    solver["kernels"] = k;
+    if (r.out.method == solver_method::automatic)
+      put_number(solver, "camera_path_share", r.out.path_share, "undefined: no camera pixel was estimated");
   }
   rep.summary["solver"] = solver;
   return rep;
@@ -300,7 +347,12 @@ void write_results(const std::string& dir, const run_record& r, const run_report
   std::filesystem::create_directories(dir);
   for (size_t i = 0; i < r.detectors.size(); ++i) {
     const irradiance_detector& d = r.detectors[i];
-    const detector_stats& s = rep.detectors[i];
+    detector_stats s = rep.detectors[i];
+    // A run stopped before any light was traced has no cells: every cell is undefined.
+    if (s.cell_lux.size() != size_t(d.nx) * size_t(d.ny)) {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      s.cell_lux.assign(size_t(d.nx) * size_t(d.ny), estimate{nan, nan, nan, nan});
+    }
     std::ostringstream csv;
     csv.precision(8);
     csv << "# lightguide irradiance detector '" << d.id << "' of spec '" << r.spec_name << "' ("
@@ -319,8 +371,8 @@ void write_results(const std::string& dir, const run_record& r, const run_report
     for (int iy = 0; iy < d.ny; ++iy)
       for (int ix = 0; ix < d.nx; ++ix) {
         const estimate& e = s.cell_lux[size_t(iy) * d.nx + ix];
-        csv << d.cell_x(ix) << ',' << d.cell_y(iy) << ',' << e.value << ',' << e.stderr_ << ','
-            << e.bias << ',' << e.error << '\n';
+        csv << d.cell_x(ix) << ',' << d.cell_y(iy) << ',' << csv_number(e.value) << ','
+            << csv_number(e.stderr_) << ',' << csv_number(e.bias) << ',' << csv_number(e.error) << '\n';
       }
     write_file_atomic((std::filesystem::path(dir) / (d.id + ".csv")).string(), csv.str());
     const auto profiles = grid_profiles(detector_map(d, s.cell_lux));
@@ -344,7 +396,7 @@ void write_results(const std::string& dir, const run_record& r, const run_report
       g << '\n';
       for (int iy = d.ny - 1; iy >= 0; --iy) {
         g << d.cell_y(iy);
-        for (int ix = 0; ix < d.nx; ++ix) g << ',' << s.cell_lux[size_t(iy) * d.nx + ix].value;
+        for (int ix = 0; ix < d.nx; ++ix) g << ',' << csv_number(s.cell_lux[size_t(iy) * d.nx + ix].value);
         g << '\n';
       }
       write_file_atomic((std::filesystem::path(dir) / (d.id + "_grid.csv")).string(), g.str());
@@ -355,10 +407,7 @@ void write_results(const std::string& dir, const run_record& r, const run_report
     for (int iy = 0; iy < d.ny; ++iy)
       for (int ix = 0; ix < d.nx; ++ix)
         img[size_t(d.ny - 1 - iy) * d.nx + ix] = float(s.cell_lux[size_t(iy) * d.nx + ix].value);
-    const std::string exr = (std::filesystem::path(dir) / (d.id + ".exr")).string();
-    const std::string tmp = exr + ".partial.exr";
-    write_exr_luminance(tmp, d.nx, d.ny, img);
-    std::filesystem::rename(tmp, exr);
+    write_exr_luminance((std::filesystem::path(dir) / (d.id + ".exr")).string(), d.nx, d.ny, img);
   }
   for (const camera_stats& c : rep.cameras) {
     if (c.meter) continue;  // one reading, in summary.json
@@ -376,15 +425,14 @@ void write_results(const std::string& dir, const run_record& r, const run_report
     for (int y = 0; y < c.height; ++y)
       for (int x = 0; x < c.width; ++x) {
         const estimate& e = c.pixels[size_t(y) * c.width + x];
-        csv << x << ',' << y << ',' << e.value << ',' << e.stderr_ << ',' << e.bias << ',' << e.error << '\n';
+        csv << x << ',' << y << ',' << csv_number(e.value) << ',' << csv_number(e.stderr_) << ','
+            << csv_number(e.bias) << ',' << csv_number(e.error) << '\n';
         img[size_t(y) * c.width + x] = float(e.value);
       }
     const auto base = std::filesystem::path(dir) / c.id;
     write_file_atomic(base.string() + ".csv", csv.str());
-    write_exr_luminance(base.string() + ".partial.exr", c.width, c.height, img);
-    std::filesystem::rename(base.string() + ".partial.exr", base.string() + ".exr");
-    write_png_grey(base.string() + ".partial.png", c.width, c.height, tone_map(img));
-    std::filesystem::rename(base.string() + ".partial.png", base.string() + ".png");
+    write_exr_luminance(base.string() + ".exr", c.width, c.height, img);
+    write_png_grey(base.string() + ".png", c.width, c.height, tone_map(img));
   }
   write_file_atomic((std::filesystem::path(dir) / "summary.json").string(),
                     rep.summary.dump(2) + "\n");

@@ -218,7 +218,7 @@ uniformity_result uniformity_from_cells(const std::vector<estimate>& cells, int 
 
 // NaN stays a number inside nlohmann::json; make it null so readers see "undefined".
 nlohmann::json number_or_null(double x) {
-  return std::isnan(x) ? nlohmann::json() : nlohmann::json(x);
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
 }
 
 nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json& targets) {
@@ -231,6 +231,17 @@ nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json&
                         {"stderr", number_or_null(e.stderr_)},
                         {"bias", number_or_null(e.bias)},
                         {"error", number_or_null(e.error)}};
+    // Every null says why: a reader must not have to guess whether a number went missing.
+    const char* dark = i == 1 || i == 2
+                           ? "undefined: the mean over the region is 0 (no light reached it)"
+                           : "undefined: the brightest of its cells is 0 (no light reached them)";
+    const char* spread = !std::isfinite(e.value) ? "undefined: so is the value"
+                         : "undefined: the metric is undefined (no light) in every sub-sample or "
+                           "replicate its spread is taken from; trace more photons";
+    if (!std::isfinite(e.value)) m["value_reason"] = dark;
+    if (!std::isfinite(e.stderr_)) m["stderr_reason"] = spread;
+    if (!std::isfinite(e.bias)) m["bias_reason"] = spread;
+    if (!std::isfinite(e.error)) m["error_reason"] = spread;
     if (targets.is_object() && targets.contains(name)) {
       const double t = targets[name].get<double>();
       const bool pass =

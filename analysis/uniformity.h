@@ -9,7 +9,8 @@
 //   thirteen_point  min / max over those 9 plus 4 near-corner points at 1/12 and 11/12
 // A sample point takes the value of the ROI cell containing it: cell ix0 + floor(f * n), so on
 // an even cell count the 1/2 point picks the cell just above the centre.
-// A metric is NaN (null in JSON) when its denominator is zero (an unlit ROI).
+// A metric is NaN (null in JSON, with "value_reason") when its denominator is zero (an unlit
+// ROI); a null stderr, bias or error carries "stderr_reason" etc. the same way.
 //
 // Uncertainties:
 //   forward tracer: from independent sub-samples of the photon batches. Split the B batches

@@ -7,18 +7,38 @@
 
 #include "analysis/results.h"
 #include "core/checkpoint.h"
+#include "core/input_file.h"
+#include "lightguide/design.h"
 
 namespace lg {
 
 namespace {
-constexpr const char* magic = "lightguide checkpoint 1\n";
+// Version 2 adds the checksum line: FNV-1a 64 over everything after it, so any damaged byte
+// (a flipped bit, a truncated copy) is refused instead of resumed into nonsense.
+constexpr const char* magic = "lightguide checkpoint 2\n";
+constexpr const char* magic_v1 = "lightguide checkpoint 1\n";
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw checkpoint_error(path + ": cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+uint64_t fnv1a(const std::string& bytes, size_t from = 0) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (size_t i = from; i < bytes.size(); ++i) h = (h ^ static_cast<unsigned char>(bytes[i])) * 0x100000001b3ull;
+  return h;
+}
+
+std::string hex16(uint64_t h) {
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+// Checkpoints hold photon tallies and eye segments: large, but a file beyond this is not one.
+constexpr uint64_t max_checkpoint_bytes = 16ull << 30;
+
+std::string read_bytes(const std::string& path, uint64_t limit, const std::string& what) {
+  try {
+    return read_input_file(path, limit, what);
+  } catch (const input_file_error& e) {
+    throw checkpoint_error(e.what());
+  }
 }
 }  // namespace
 
@@ -31,7 +51,9 @@ void write_checkpoint(const std::string& dir, const checkpoint_file& c) {
   byte_writer w;
   w.text(c.meta.dump());
   w.text(c.state);
-  write_file_atomic(checkpoint_path(dir), magic + w.bytes());
+  const std::string body = w.bytes();
+  write_file_atomic(checkpoint_path(dir),
+                    magic + hex16(fnv1a(body)) + " " + std::to_string(body.size()) + "\n" + body);
 }
 
 checkpoint_file read_checkpoint(const std::string& dir) {
@@ -39,10 +61,28 @@ checkpoint_file read_checkpoint(const std::string& dir) {
   if (!std::filesystem::exists(path))
     throw checkpoint_error(path + ": no checkpoint (runs write one when interrupted or with "
                                   "--checkpoint-every)");
-  const std::string bytes = read_bytes(path);
+  const std::string bytes = read_bytes(path, max_checkpoint_bytes, "a checkpoint");
   const std::string m = magic;
+  if (bytes.compare(0, m.size(), magic_v1) == 0)
+    throw checkpoint_error(path + ": written by an older lightguide (no checksum); run it afresh");
   if (bytes.compare(0, m.size(), m) != 0) throw checkpoint_error(path + ": not a lightguide checkpoint");
-  const std::string body = bytes.substr(m.size());
+  // The checksum line: 16 hex digits, a space, the body's length in bytes.
+  const size_t line_end = bytes.find('\n', m.size());
+  unsigned long long length = 0;
+  char sum[17] = {};
+  if (line_end == std::string::npos || line_end - m.size() > 40 ||
+      std::sscanf(bytes.c_str() + m.size(), "%16[0-9a-f] %llu", sum, &length) != 2)
+    throw checkpoint_error(path + ": damaged (no checksum line); run it afresh");
+  const size_t body_size = bytes.size() - line_end - 1;
+  if (body_size < length)
+    throw checkpoint_error(path + ": damaged (truncated: " + std::to_string(body_size) + " of " +
+                           std::to_string(length) + " bytes); run it afresh");
+  if (body_size != length || bytes.compare(m.size(), line_end - m.size(),
+                                           hex16(fnv1a(bytes, line_end + 1)) + " " + std::to_string(length)) != 0)
+    throw checkpoint_error(path + ": damaged (checksum mismatch: the file changed after it was "
+                                  "written); run it afresh");
+  const size_t sum_end = line_end;
+  const std::string body = bytes.substr(sum_end + 1);
   byte_reader r(body);
   checkpoint_file c;
   try {
@@ -61,12 +101,11 @@ void remove_checkpoint(const std::string& dir) {
 }
 
 std::string file_fingerprint(const std::string& path) {
-  const std::string bytes = read_bytes(path);
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char ch : bytes) h = (h ^ ch) * 0x100000001b3ull;
-  char b[17];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
-  return b;
+  try {
+    return hex16(fnv1a(read_input_file(path, max_mesh_bytes, "an input file")));
+  } catch (const input_file_error& e) {
+    throw spec_error(e.what());
+  }
 }
 
 }  // namespace lg

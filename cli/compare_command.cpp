@@ -1,9 +1,14 @@
 #include "cli/compare_command.h"
 
+#include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,10 +16,14 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "analysis/compare_report.h"
 #include "analysis/results.h"
 #include "analysis/uniformity.h"
+#include "cli/output_dir.h"
+#include "cli/run_command.h"
+#include "cli/variant_check.h"
 #include "lightguide/design.h"
 
 namespace lg {
@@ -27,43 +36,73 @@ struct compare_options {
   std::string out;
   std::optional<uint64_t> photons, seed;
   std::optional<int> threads;
+  std::atomic<bool>* cancel = nullptr;  // set by SIGINT/SIGTERM
+
+  bool cancelled() const { return cancel && cancel->load(); }
 };
 
 struct planned_run {
   std::string name;
   std::string spec;        // file the child runs
   std::string parameters;  // "pointer=value; ..." or the spec file
+  nlohmann::json variant_spec;  // a variant's full spec, written to `spec` once DIR is locked
 };
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw spec_error(path + ": cannot open the spec file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+// How a child ended: its exit code, or the signal that killed it.
+struct child_end {
+  int code = 0;
+  int signal = 0;
+};
 
-// Runs `lightguide run` on one spec; returns its exit code.
-int run_child(const planned_run& p, const std::string& dir, const compare_options& o) {
+// Runs `lightguide run` on one spec. A cancel is passed on to the child as one SIGTERM (a
+// second signal would make it quit without writing); then its end is awaited.
+child_end run_child(const planned_run& p, const std::string& dir, const compare_options& o) {
   std::vector<std::string> args = {"/proc/self/exe", "run", p.spec, "-o", dir, "--quiet"};
   if (o.photons) args.insert(args.end(), {"--photons", std::to_string(*o.photons)});
   if (o.seed) args.insert(args.end(), {"--seed", std::to_string(*o.seed)});
   if (o.threads) args.insert(args.end(), {"--threads", std::to_string(*o.threads)});
+  // Made before fork: the child of a threaded process may only make async-signal-safe calls.
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
   std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("cannot start a run: fork failed");
   if (pid == 0) {
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
+    // Its own process group: a Ctrl-C to compare's group reaches compare alone, which passes
+    // on exactly one signal. Dies with compare, even by kill -9. SIGKILL, not SIGTERM: the
+    // death signal comes once per parent *thread* the child is handed through as compare's
+    // threads (TBB, Embree) exit, and a second SIGTERM makes `run` quit unwritten anyway;
+    // with compare gone nobody would collect its results.
+    setpgid(0, 0);
+    // Compare's handler would swallow a SIGTERM passed on before exec; until run's own, die.
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(1);  // died already
     // Keep the compare output readable: the child's "results in" line goes away.
-    if (std::freopen("/dev/null", "w", stdout) == nullptr) _exit(1);
+    const int null = open("/dev/null", O_WRONLY);
+    if (null < 0 || dup2(null, STDOUT_FILENO) < 0) _exit(1);
     execv(argv[0], argv.data());
     _exit(127);
   }
+  setpgid(pid, pid);  // also here, against the race with the child's own call (fails once it ran exec)
+  // Polled: the signal handler only sets the flag and SA_RESTART resumes a blocking waitpid.
+  bool forwarded = false;
   int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  for (;;) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) throw std::runtime_error("cannot wait for a run: waitpid failed");
+    if (!forwarded && o.cancelled()) {
+      kill(pid, SIGTERM);
+      forwarded = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (WIFSIGNALED(status)) return {-1, WTERMSIG(status)};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 1, 0};
 }
 
 nlohmann::json read_json(const fs::path& p) {
@@ -93,11 +132,12 @@ std::vector<planned_run> plan(const compare_options& o) {
     const design d = load_design(spec);  // checks every variant pointer
     if (d.variants.size() < 2)
       throw spec_error(spec + ": /: has no variants or sweep to compare (or give several specs)");
-    const json raw = parse_spec_text(read_text(spec), spec);
+    std::vector<json> specs = check_variants(d);  // before any folder is made
     fs::path base = fs::path(spec).parent_path();
     base = fs::absolute(base.empty() ? fs::path(".") : base);
-    for (const variant& v : d.variants) {
-      json j = apply_variant(raw, v);
+    for (size_t k = 0; k < d.variants.size(); ++k) {
+      const variant& v = d.variants[k];
+      json& j = specs[k];
       // The variant spec lives in DIR/<name>/: mesh files must not depend on where it is.
       if (j.contains("geometry") && j["geometry"].is_array())
         for (auto& g : j["geometry"])
@@ -105,11 +145,9 @@ std::vector<planned_run> plan(const compare_options& o) {
               fs::path(g["file"].get<std::string>()).is_relative())
             g["file"] = (base / g["file"].get<std::string>()).lexically_normal().string();
       const fs::path dir = fs::path(o.out) / v.name;
-      fs::create_directories(dir);
-      write_file_atomic((dir / "spec.json").string(), j.dump(2) + "\n");
       std::string params;
       for (const auto& [ptr, value] : v.set) params += (params.empty() ? "" : "; ") + ptr + "=" + value.dump();
-      runs.push_back({v.name, (dir / "spec.json").string(), params});
+      runs.push_back({v.name, (dir / "spec.json").string(), params, std::move(j)});
     }
   } else {
     for (const std::string& spec : o.specs) {
@@ -124,25 +162,58 @@ std::vector<planned_run> plan(const compare_options& o) {
 }
 
 int run_compare(const compare_options& o) {
-  const std::vector<planned_run> runs = plan(o);
+  const std::vector<planned_run> runs = plan(o);  // every spec error before anything is written
+  // DIR is locked for the whole comparison (cli/output_dir.h); each variant's run locks its
+  // own DIR/<name>/. comparison.csv and report.html are staged and swapped in at the end.
+  std::string holder = "lightguide compare";
+  for (const std::string& spec : o.specs) holder += " " + spec;
+  output_dir out = output_dir::open(o.out, holder + " -o " + o.out);
+  std::vector<std::string> variant_dirs;
+  for (const planned_run& p : runs) {
+    variant_dirs.push_back(p.name);
+    if (p.variant_spec.is_null()) continue;
+    const fs::path dir = fs::path(p.spec).parent_path();
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw std::runtime_error(dir.string() + ": cannot create: " + ec.message());
+    write_file_atomic(p.spec, p.variant_spec.dump(2) + "\n");
+  }
   struct row {
     const planned_run* run;
-    nlohmann::json summary;
-    double seconds;
+    std::string status;  // ok, interrupted, not run, failed (...)
+    nlohmann::json summary = nlohmann::json::object();  // {} without results
+    double seconds = NAN;
   };
   std::vector<row> rows;
   std::vector<std::string> detector_ids;  // union, in order of appearance
   for (const planned_run& p : runs) {
+    row r{&p, "not run"};
+    if (o.cancelled()) {
+      rows.push_back(std::move(r));
+      continue;
+    }
     const std::string dir = (fs::path(o.out) / p.name).string();
     std::fprintf(stderr, "compare: running %s\n", p.name.c_str());
-    const int code = run_child(p, dir, o);
-    if (code != 0) {
-      const std::string msg = p.name + ": lightguide run failed (exit " + std::to_string(code) + ")";
-      if (code == 2) throw spec_error(msg);
-      throw std::runtime_error(msg);
+    const child_end end = run_child(p, dir, o);
+    // An interrupted child exits 130 after writing; one stopped before it could catch the
+    // signal has nothing to show.
+    if (end.code == 0) r.status = "ok";
+    else if (end.code == exit_interrupted || (o.cancelled() && end.signal != 0)) r.status = "interrupted";
+    else if (end.signal != 0) r.status = "failed (signal " + std::to_string(end.signal) + ")";
+    else r.status = "failed (exit " + std::to_string(end.code) + ")";
+    if (r.status == "ok" || (r.status == "interrupted" && fs::exists(fs::path(dir) / "summary.json"))) {
+      try {
+        r.summary = read_json(fs::path(dir) / "summary.json");
+        r.seconds = read_json(fs::path(dir) / "timing.json")["seconds"].get<double>();
+      } catch (const std::exception& e) {
+        if (r.status == "ok") r.status = std::string("failed (results unreadable: ") + e.what() + ")";
+        r.summary = nlohmann::json::object();
+      }
     }
-    row r{&p, read_json(fs::path(dir) / "summary.json"),
-          read_json(fs::path(dir) / "timing.json")["seconds"].get<double>()};
+    if (r.status.rfind("failed", 0) == 0) {
+      std::fprintf(stderr, "compare: %s %s; going on with the others\n", p.name.c_str(), r.status.c_str());
+    }
+    if (!r.summary.contains("detectors")) r.summary["detectors"] = nlohmann::json::object();
     for (const auto& [id, _] : r.summary["detectors"].items())
       if (std::find(detector_ids.begin(), detector_ids.end(), id) == detector_ids.end())
         detector_ids.push_back(id);
@@ -152,14 +223,15 @@ int run_compare(const compare_options& o) {
   // comparison.csv
   std::ostringstream csv;
   csv << "# lightguide compare: " << rows.size() << " runs; efficiency = detector flux / emitted flux;"
-      << " uniformity metrics as in summary.json, *_stderr their Monte Carlo standard errors\n";
+      << " uniformity metrics as in summary.json, *_stderr their Monte Carlo standard errors;"
+      << " status ok, interrupted (results so far), not run or failed (exit N / signal N)\n";
   csv << "name,parameters";
   for (const std::string& id : detector_ids) {
     csv << ',' << id << ":efficiency," << id << ":efficiency_stderr";
     for (const char* m : uniformity_metric_names) csv << ',' << id << ':' << m << ',' << id << ':' << m << "_stderr";
     csv << ',' << id << ":pass";
   }
-  csv << ",runtime_s\n";
+  csv << ",runtime_s,status\n";
   for (const row& r : rows) {
     csv << csv_field(r.run->name) << ',' << csv_field(r.run->parameters);
     for (const std::string& id : detector_ids) {
@@ -174,10 +246,10 @@ int run_compare(const compare_options& o) {
         csv << ',' << num(d["uniformity"][m]["value"]) << ',' << num(d["uniformity"][m]["stderr"]);
       csv << ',' << (d["uniformity"].contains("pass") ? (d["uniformity"]["pass"].get<bool>() ? "true" : "false") : "");
     }
-    csv << ',' << num(r.seconds) << '\n';
+    csv << ',' << (std::isnan(r.seconds) ? std::string() : num(r.seconds)) << ',' << csv_field(r.status) << '\n';
   }
-  write_file_atomic((fs::path(o.out) / "comparison.csv").string(), csv.str());
-
+  const fs::path staged = out.stage();
+  write_file_atomic((staged / "comparison.csv").string(), csv.str());
   // Ranked table on the first detector's efficiency.
   const std::string key = detector_ids.empty() ? "" : detector_ids[0];
   const auto eff = [&](const row& r) {
@@ -193,22 +265,26 @@ int run_compare(const compare_options& o) {
   // report.html: the variants side by side, maps read back from each run's ID.csv.
   std::vector<compare_entry> entries;
   for (const row& r : rows) {
-    compare_entry e{r.run->name, r.run->parameters, r.summary, r.seconds, {}};
+    compare_entry e{r.run->name, r.run->parameters, r.summary, r.seconds, {}, r.status};
     for (const auto& [id, d] : r.summary["detectors"].items())
-      if (d.contains("cells"))
-        e.maps[id] = read_grid_csv((fs::path(o.out) / r.run->name / (id + ".csv")).string(),
-                                   d["cells"][0].get<int>(), d["cells"][1].get<int>());
+      if (d.contains("cells")) try {
+          e.maps[id] = read_grid_csv((fs::path(o.out) / r.run->name / (id + ".csv")).string(),
+                                     d["cells"][0].get<int>(), d["cells"][1].get<int>());
+        } catch (const std::exception& x) {  // an interrupted run may lack it: the page goes on
+          std::fprintf(stderr, "compare: %s: no map of %s: %s\n", r.run->name.c_str(), id.c_str(), x.what());
+        }
     entries.push_back(std::move(e));
   }
   const std::string title = o.specs.size() == 1 && !rows.empty()
                                 ? rows[0].summary.value("name", fs::path(o.specs[0]).stem().string())
                                 : "comparison of " + std::to_string(rows.size()) + " specs";
-  write_file_atomic((fs::path(o.out) / "report.html").string(),
+  write_file_atomic((staged / "report.html").string(),
                     compare_report_html(title, entries, rank, detector_ids));
+  out.commit(variant_dirs);
 
   std::printf("ranked by efficiency on detector '%s'\n", key.c_str());
-  std::printf("  %4s %-28s %20s %20s %20s %5s %9s\n", "rank", "variant", "efficiency", "min_over_max",
-              "cv", "pass", "runtime_s");
+  std::printf("  %4s %-28s %20s %20s %20s %5s %9s  %s\n", "rank", "variant", "efficiency", "min_over_max",
+              "cv", "pass", "runtime_s", "status");
   for (size_t k = 0; k < order.size(); ++k) {
     const row& r = *order[k];
     const auto& dets = r.summary["detectors"];
@@ -226,18 +302,33 @@ int run_compare(const compare_options& o) {
       cv = pm(d["uniformity"]["cv"]["value"], d["uniformity"]["cv"]["stderr"]);
       if (d["uniformity"].contains("pass")) pass = d["uniformity"]["pass"].get<bool>() ? "yes" : "NO";
     }
-    std::printf("  %4zu %-28s %20s %20s %20s %5s %9.2f\n", k + 1, r.run->name.c_str(), e.c_str(),
-                u.c_str(), cv.c_str(), pass.c_str(), r.seconds);
+    char seconds[32] = "-";
+    if (!std::isnan(r.seconds)) std::snprintf(seconds, sizeof seconds, "%.2f", r.seconds);
+    std::printf("  %4zu %-28s %20s %20s %20s %5s %9s  %s\n", k + 1, r.run->name.c_str(), e.c_str(),
+                u.c_str(), cv.c_str(), pass.c_str(), seconds, r.status.c_str());
   }
   std::printf("comparison in %s and %s\n", (fs::path(o.out) / "comparison.csv").string().c_str(),
               (fs::path(o.out) / "report.html").string().c_str());
+  std::fflush(stdout);
+  if (o.cancelled()) {
+    std::fprintf(stderr, "compare: interrupted; the comparison holds what finished\n");
+    return exit_interrupted;
+  }
+  // Failed, or a child interrupted on its own (a signal sent to it alone).
+  const auto bad = std::count_if(rows.begin(), rows.end(), [](const row& r) { return r.status != "ok"; });
+  if (bad > 0) {
+    std::fprintf(stderr, "compare: %zu of %zu runs failed or are incomplete (see the status column)\n",
+                 size_t(bad), rows.size());
+    return 1;
+  }
   return 0;
 }
 
 }  // namespace
 
-compare_subcommand add_compare_command(CLI::App& parent) {
+compare_subcommand add_compare_command(CLI::App& parent, std::atomic<bool>* cancel) {
   auto o = std::make_shared<compare_options>();
+  o->cancel = cancel;
   CLI::App* app = parent.add_subcommand("compare", "run the variants of a spec, or several specs, and compare");
   app->add_option("specs", o->specs, "design spec with variants/sweep, or several specs")->required();
   app->add_option("-o,--output", o->out, "results directory (one sub-directory per variant)")->required();

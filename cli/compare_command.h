@@ -5,12 +5,20 @@
 // Each run is a `lightguide run` child process writing DIR/<name>/ (a variant's spec is
 // written there as spec.json, with relative mesh file paths made absolute). Writes
 // DIR/comparison.csv -- a row per variant: name, parameters, per detector efficiency and every
-// uniformity metric with standard errors and the pass flag, runtime -- and prints a table
+// uniformity metric with standard errors and the pass flag, runtime, status (ok, interrupted,
+// not run, failed (...)) -- and prints a table
 // ranked by the first detector's efficiency, and DIR/report.html, the variants side by side
 // (analysis/compare_report.h).
+// Every variant is loaded as a full spec before the first run (cli/variant_check.h; exit 2).
+// A run that fails (exit 1, 2 or a signal) does not stop the others: its row has status
+// "failed (exit N)" or "failed (signal N)" and empty metrics, and compare exits 1 at the end.
+// SIGINT/SIGTERM (*cancel set) stop the running child with one SIGTERM; it writes what it
+// computed ("interrupted", as `run` does), later runs are "not run", comparison.csv and
+// report.html are written and compare exits 130. Children die with compare (also kill -9).
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <functional>
 
 namespace lg {
@@ -20,6 +28,6 @@ struct compare_subcommand {
   std::function<int()> run;  // throws spec_error for a bad spec (exit 2), other errors (exit 1)
 };
 
-compare_subcommand add_compare_command(CLI::App& parent);
+compare_subcommand add_compare_command(CLI::App& parent, std::atomic<bool>* cancel = nullptr);
 
 }  // namespace lg

@@ -6,7 +6,8 @@
 //   lightguide mesh SPEC -o FILE [--detectors]   (cli/mesh_command.cpp)
 //   lightguide compare SPEC... -o DIR             (cli/compare_command.cpp)
 // Exit codes: 0 success, 1 runtime failure, 2 bad spec or bad arguments, 130 interrupted
-// (SIGINT/SIGTERM; the results computed so far are written, marked "complete": false).
+// (SIGINT/SIGTERM; the results computed so far are written, marked "complete": false;
+// cli/signals.h).
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
@@ -18,24 +19,16 @@
 #include "cli/compare_command.h"
 #include "cli/mesh_command.h"
 #include "cli/run_command.h"
+#include "cli/signals.h"
+#include "cli/variant_check.h"
 #include "core/checkpoint.h"
 #include "lightguide/design.h"
 
 namespace {
 
-// SIGINT/SIGTERM ask the solver to stop at the next photon chunk or pass; the results so far
-// are written as usual, marked incomplete. A second signal ends the process at once.
-std::atomic<bool> interrupted{false};
-
-extern "C" void on_signal(int sig) {
-  if (interrupted.exchange(true)) {
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
-  }
-}
-
 int validate_command(const std::string& spec) {
   const lg::design d = lg::load_design(spec);
+  lg::check_variants(d);  // every variant as a full spec, as compare does before running
   for (const std::string& w : d.warnings) std::fprintf(stderr, "warning: %s: %s\n", spec.c_str(), w.c_str());
   std::printf("%s: valid (%zu materials, %zu objects, %zu triangles, %zu sources, %zu detectors)\n",
               spec.c_str(), d.scn->materials().size(), d.scn->objects().size(),
@@ -51,7 +44,7 @@ int main(int argc, char** argv) {
 
   std::string spec;
   lg::run_options ro;
-  ro.cancel = &interrupted;
+  ro.cancel = &lg::interrupted();
   auto* run = app.add_subcommand("run", "trace a design spec and write results");
   auto* spec_opt = run->add_option("spec", ro.spec, "design spec (JSON)");
   run->add_option("-o,--output", ro.out, "results directory (with --resume: the run's own)");
@@ -75,7 +68,7 @@ int main(int argc, char** argv) {
   auto* validate = app.add_subcommand("validate", "check a design spec without running it");
   validate->add_option("spec", spec, "design spec (JSON)")->required();
   const lg::mesh_subcommand mesh = lg::add_mesh_command(app);
-  const lg::compare_subcommand compare = lg::add_compare_command(app);
+  const lg::compare_subcommand compare = lg::add_compare_command(app, &lg::interrupted());
 
   try {
     app.parse(argc, argv);
@@ -84,8 +77,11 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : lg::exit_spec_error;
   }
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  lg::install_signal_handlers();
+  // run, validate and mesh write nothing until they have loaded: a signal before then exits at
+  // once (run_command switches this off when its output folder is set up). compare does not
+  // load for long and must always reach its children.
+  if (!compare.app->parsed()) lg::set_loading(true);
   try {
     if (*run) {
       if (ro.resume.empty() && (ro.spec.empty() || ro.out.empty()))

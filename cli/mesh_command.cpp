@@ -1,6 +1,11 @@
 #include "cli/mesh_command.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 
@@ -27,6 +32,12 @@ int run_mesh(const mesh_options& o) {
   const std::string ext = std::filesystem::path(o.out).extension().string();
   if (ext != ".obj" && ext != ".ply" && ext != ".stl")
     throw spec_error(o.out + ": the mesh file must end in .obj, .ply or .stl");
+  {  // the target's folder must exist before a long load, not only after it
+    const std::filesystem::path parent = std::filesystem::path(o.out).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+      throw spec_error(o.out + ": its folder " + parent.string() + " does not exist");
+  }
   const design d = load_design(o.spec);
 
   std::vector<named_mesh> parts;
@@ -46,12 +57,26 @@ int run_mesh(const mesh_options& o) {
       parts.push_back({det.id, &detector_meshes.back()});
     }
 
-  // Written under a temporary name (same extension, CGAL picks the format by it), then renamed.
+  // Written into a private folder made beside the target (mkdtemp: nobody can plant a link
+  // there), under the target's name (CGAL picks the format by its extension), then renamed
+  // over the target, which replaces a link there instead of following it.
   const std::filesystem::path out(o.out);
-  const std::filesystem::path tmp =
-      out.parent_path() / ("." + out.stem().string() + ".partial" + ext);
-  write_mesh_file(tmp.string(), parts);
-  std::filesystem::rename(tmp, out);
+  std::error_code ec;
+  if (std::filesystem::is_directory(out, ec))
+    throw spec_error(o.out + ": is a folder; -o names the mesh file to write");
+  const std::filesystem::path parent = out.parent_path().empty() ? "." : out.parent_path();
+  std::string tmp_dir = (parent / ".lightguide-mesh-XXXXXX").string();
+  if (::mkdtemp(tmp_dir.data()) == nullptr)
+    throw spec_error(o.out + ": cannot write there: " + std::strerror(errno));
+  const std::filesystem::path tmp = std::filesystem::path(tmp_dir) / out.filename();
+  try {
+    write_mesh_file(tmp.string(), parts);
+    std::filesystem::rename(tmp, out);
+  } catch (...) {
+    std::filesystem::remove_all(tmp_dir, ec);
+    throw;
+  }
+  std::filesystem::remove_all(tmp_dir, ec);
 
   std::printf("%s: %zu objects, %zu triangles -> %s%s\n", o.spec.c_str(), parts.size(), triangles,
               o.out.c_str(), ext == ".obj" ? " (groups id/role)" : "");

@@ -3,9 +3,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "analysis/results.h"
 #include "cli/checkpoint_file.h"
+#include "cli/output_dir.h"
+#include "cli/signals.h"
 #include "cli/progress_bar.h"
 #include "core/checkpoint.h"
 #include "core/integrator.h"
@@ -48,6 +51,13 @@ void print_uniformity(const run_report& rep) {
   }
 }
 void print_table(const run_record& r, const run_report& rep, const std::string& dir) {
+  // Undefined numbers (e.g. the error bound of a single replicate) print as "-", never nan.
+  const auto fmt = [](double v, const char* f) {
+    char b[32];
+    if (!std::isfinite(v)) return std::string("-");
+    std::snprintf(b, sizeof b, f, v);
+    return std::string(b);
+  };
   const auto& L = rep.summary["ledger"];
   const std::string work = r.method == "path" ? std::to_string(r.out.passes_done) + " passes"
                            : r.method == "forward"
@@ -70,30 +80,43 @@ void print_table(const run_record& r, const run_report& rep, const std::string& 
     std::printf("  %-20s %12s %18s %11s %12s %12s %12s\n", "detector", "flux_lm", "efficiency",
                 ("error(" + std::to_string(conf) + "%)").c_str(), "mean_lux", "min_lux", "max_lux");
     for (const auto& d : rep.detectors)
-      std::printf("  %-20s %12.5g %9.5f±%.5f %11.5f %12.5g %12.5g %12.5g\n", d.id.c_str(),
-                  d.flux_lm.value, d.efficiency.value, d.efficiency.stderr_, d.efficiency.error,
-                  d.mean_lux, d.min_lux, d.max_lux);
+      std::printf("  %-20s %12s %9s±%-7s %11s %12s %12s %12s\n", d.id.c_str(),
+                  fmt(d.flux_lm.value, "%.5g").c_str(), fmt(d.efficiency.value, "%.5f").c_str(),
+                  fmt(d.efficiency.stderr_, "%.5f").c_str(), fmt(d.efficiency.error, "%.5f").c_str(),
+                  fmt(d.mean_lux, "%.5g").c_str(), fmt(d.min_lux, "%.5g").c_str(),
+                  fmt(d.max_lux, "%.5g").c_str());
     print_uniformity(rep);
   }
   for (const auto& c : rep.cameras) {
     if (c.meter) {
-      std::printf("  meter  %-13s %.5g cd/m^2, error bound %.3g (%d%%), bias %+.3g\n", c.id.c_str(),
-                  c.mean.value, c.mean.error, conf, c.mean.bias);
+      std::printf("  meter  %-13s %s cd/m^2, error bound %s (%d%%), bias %s\n", c.id.c_str(),
+                  fmt(c.mean.value, "%.5g").c_str(), fmt(c.mean.error, "%.3g").c_str(), conf,
+                  fmt(c.mean.bias, "%+.3g").c_str());
       continue;
     }
-    std::printf("  camera %-13s mean %.5g cd/m^2, error bound %.3g (%d%%), bias %+.3g (min %.5g, "
-                "max %.5g) over %d x %d pixels\n",
-                c.id.c_str(), c.mean.value, c.mean.error, conf, c.mean.bias, c.min_cd_m2,
-                c.max_cd_m2, c.width, c.height);
+    std::printf("  camera %-13s mean %s cd/m^2, error bound %s (%d%%), bias %s (min %s, max %s) "
+                "over %d x %d pixels\n",
+                c.id.c_str(), fmt(c.mean.value, "%.5g").c_str(), fmt(c.mean.error, "%.3g").c_str(),
+                conf, fmt(c.mean.bias, "%+.3g").c_str(), fmt(c.min_cd_m2, "%.5g").c_str(),
+                fmt(c.max_cd_m2, "%.5g").c_str(), c.width, c.height);
   }
   std::printf("results in %s\n", dir.c_str());
 }
 
 // Where a run stands, for the checkpoint header; resume refuses anything that differs.
-json checkpoint_meta(const run_options& o, const design& d, const std::string& spec_path) {
-  json m{{"format", 2},
+// Every input is fingerprinted (spec and meshes), and the spec is kept as given too, so a
+// resumed run's outputs are byte-identical to an uninterrupted one wherever it is resumed from.
+json checkpoint_meta(const run_options& o, const design& d, const std::string& spec_path,
+                     const std::string& spec_as_given) {
+  json inputs = json::array();
+  for (const std::string& f : d.inputs)
+    inputs.push_back({{"file", std::filesystem::absolute(f).lexically_normal().string()},
+                      {"fingerprint", file_fingerprint(f)}});
+  json m{{"format", 3},
          {"spec", spec_path},
+         {"spec_as_given", spec_as_given},
          {"spec_fingerprint", file_fingerprint(spec_path)},
+         {"inputs", inputs},
          {"method", method_name(d.solver.method)},
          {"photons_option", o.photons ? json(*o.photons) : json()},
          {"seed_option", o.seed ? json(*o.seed) : json()},
@@ -106,14 +129,15 @@ json checkpoint_meta(const run_options& o, const design& d, const std::string& s
 }
 
 // Reads the checkpoint in o.resume and turns o into the options of the run it came from.
-checkpoint_file prepare_resume(run_options& o) {
+checkpoint_file prepare_resume(run_options& o, std::string& spec_as_given) {
   checkpoint_file c = read_checkpoint(o.resume);
   const json& m = c.meta;
   const std::string where = checkpoint_path(o.resume);
   try {
-    if (m.at("format").get<int>() != 2)
+    if (m.at("format").get<int>() != 3)
       throw checkpoint_error(where + ": written by another version of lightguide; run it afresh");
     o.spec = m.at("spec").get<std::string>();
+    spec_as_given = m.at("spec_as_given").get<std::string>();
     if (!std::filesystem::exists(o.spec))
       throw spec_error(where + ": the run's spec " + o.spec + " no longer exists");
     if (file_fingerprint(o.spec) != m.at("spec_fingerprint").get<std::string>())
@@ -123,6 +147,14 @@ checkpoint_file prepare_resume(run_options& o) {
     if (!m.at("seed_option").is_null()) o.seed = m["seed_option"].get<uint64_t>();
     o.csv_grid = o.csv_grid || m.at("csv_grid").get<bool>();
     if (o.checkpoint_every == 0) o.checkpoint_every = m.at("checkpoint_every").get<int>();
+    for (const json& in : m.at("inputs")) {
+      const std::string f = in.at("file").get<std::string>();
+      if (!std::filesystem::exists(f))
+        throw spec_error(where + ": the run read " + f + ", which no longer exists");
+      if (file_fingerprint(f) != in.at("fingerprint").get<std::string>())
+        throw spec_error(f + ": changed since the checkpoint in " + where +
+                         " was written (the run read it); run it afresh");
+    }
   } catch (const json::exception& e) {
     throw checkpoint_error(where + ": bad header: " + e.what());
   }
@@ -153,19 +185,33 @@ void apply_photon_option(design& d, uint64_t n) {
 int run_command(run_options o) {
   checkpoint_file resumed;
   const bool resuming = !o.resume.empty();
-  if (resuming) resumed = prepare_resume(o);
+  std::string spec_as_given = o.spec;
+  if (resuming) resumed = prepare_resume(o, spec_as_given);
   design d = load_design(o.spec);  // spec errors surface before anything is written
   if (o.photons) apply_photon_option(d, *o.photons);
   if (o.seed) d.solver.seed = *o.seed;
   if (o.threads) d.solver.threads = *o.threads;
   const std::string spec_path = std::filesystem::absolute(o.spec).lexically_normal().string();
-  const json meta = checkpoint_meta(o, d, spec_path);
+  const json meta = checkpoint_meta(o, d, spec_path, spec_as_given);
   if (resuming) {
     for (const char* k : {"method", "photons", "passes", "photons_per_pass"})
       if (resumed.meta.at(k) != meta.at(k))
         throw checkpoint_error(checkpoint_path(o.resume) + ": the run's " + k + " was " +
                                resumed.meta.at(k).dump() + ", the spec now gives " + meta.at(k).dump());
   }
+  // The results folder is checked, created and locked before any tracing; a spec that sits in
+  // it (compare's variants) does not make it foreign.
+  const std::filesystem::path spec_dir = std::filesystem::absolute(o.spec).parent_path();
+  std::error_code ec;
+  const bool spec_inside = std::filesystem::equivalent(spec_dir, o.out, ec);
+  output_dir out = output_dir::open(o.out, "lightguide run " + spec_as_given + " -o " + o.out,
+                                    spec_inside ? std::filesystem::path(o.spec).filename().string() : "");
+  if (resuming) {
+    // Read again under the lock: the one read before may have been replaced meanwhile.
+    const checkpoint_file again = read_checkpoint(o.resume);
+    if (again.meta != resumed.meta) throw checkpoint_error(checkpoint_path(o.resume) + ": replaced while starting; try again");
+  }
+  set_loading(false);
   std::unique_ptr<integrator> solver;
   try {
     solver = make_integrator(*d.scn, d.solver);
@@ -178,7 +224,7 @@ int run_command(run_options o) {
   progress_bar bar(!o.quiet, forward ? "rounds" : "passes");
   run_record rec;
   rec.spec_name = d.name;
-  rec.spec_file = o.spec;
+  rec.spec_file = spec_as_given;
   rec.resolved_spec = d.resolved;
   rec.resolved_spec["solver"]["photons"] = d.solver.photons;
   rec.resolved_spec["solver"]["seed"] = d.solver.seed;
@@ -206,14 +252,23 @@ int run_command(run_options o) {
     bar.update(uint64_t(std::lround(p.fraction * scale)), scale);
     if (o.stop_after > 0 && p.passes_done >= o.stop_after && o.cancel) o.cancel->store(true);
   };
+  // Results come first: a checkpoint that cannot be written is a warning and the run goes on;
+  // the one taken on interrupt is written only after the results.
+  std::optional<checkpoint_file> pending;
+  const auto save_checkpoint = [&](const checkpoint_file& c) {
+    try {
+      write_checkpoint(o.out, c);
+      return true;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "warning: no checkpoint written: %s\n", e.what());
+      return false;
+    }
+  };
   control.checkpoint = [&](const std::string& state, int passes_done) {
     json m = meta;
     m["passes_done"] = passes_done;
-    try {
-      write_checkpoint(o.out, {m, state});
-    } catch (const std::exception& e) {  // results come first: the run goes on
-      std::fprintf(stderr, "warning: no checkpoint written: %s\n", e.what());
-    }
+    if (o.cancel && o.cancel->load()) pending = checkpoint_file{m, state};
+    else save_checkpoint({m, state});
   };
   rec.out = solver->run(control);
   bar.finish();
@@ -222,12 +277,25 @@ int run_command(run_options o) {
   const json& warnings = rep.summary["warnings"];
   for (size_t i = d.warnings.size(); i < warnings.size(); ++i)
     std::fprintf(stderr, "warning: %s\n", warnings[i].get<std::string>().c_str());
-  write_results(o.out, rec, rep, {.csv_grid = o.csv_grid});
+  std::string write_error;
+  try {
+    write_results(out.stage(), rec, rep, {.csv_grid = o.csv_grid});
+    out.commit();
+  } catch (const std::exception& e) {
+    write_error = e.what();
+  }
+  const bool saved = pending && save_checkpoint(*pending);
+  if (!write_error.empty()) {
+    std::fprintf(stderr, "error: the results could not be written (the folder keeps the previous ones): %s\n",
+                 write_error.c_str());
+    if (saved) std::fprintf(stderr, "the solver state is saved: lightguide run --resume %s\n", o.out.c_str());
+    return 1;
+  }
   if (rec.out.complete) remove_checkpoint(o.out);
   if (o.cancel && o.cancel->load()) {
     std::fprintf(stderr, "interrupted: wrote what was computed (\"complete\": false) to %s\n",
                  o.out.c_str());
-    if (!rec.out.complete)
+    if (saved || (!rec.out.complete && std::filesystem::exists(checkpoint_path(o.out))))
       std::fprintf(stderr, "continue with: lightguide run --resume %s\n", o.out.c_str());
     return exit_interrupted;
   }

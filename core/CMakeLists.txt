@@ -1,6 +1,7 @@
 add_library(lightguide_core
   detector.cpp
   exr_image.cpp
+  input_file.cpp
   fresnel.cpp
   interface.cpp
   material.cpp

@@ -77,6 +77,7 @@ void write_png_grey(const std::string& path, int w, int h, const std::vector<uin
   chunk(out, "IHDR", ihdr);
   chunk(out, "IDAT", z);
   chunk(out, "IEND", {});
+  out.close();  // a full disk often shows only when the buffer is flushed
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 

@@ -3,9 +3,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "core/input_file.h"
 #include "lightguide/spec_build.h"
 
 namespace lg {
@@ -70,7 +69,9 @@ void read_solver(const spec_node& root, const std::shared_ptr<spec_context>& ctx
   s.threads = int(solver.integer_in("threads", s.threads, 0, 1024));
   s.time_limit_s = solver.number_in("time_limit_s", 0.0, 0.0, 1e9);
   s.target_error = solver.number_in("target_error", 0.0, 0.0, 1.0, false, true);
-  s.confidence = solver.number_in("confidence", s.confidence, 0.0, 1.0, true, true);
+  // Near 1 the normal quantile of 0.5 + confidence / 2 becomes infinite (an infinite bound);
+  // below 0.5 a bound says little.
+  s.confidence = solver.number_in("confidence", s.confidence, 0.5, 0.999999);
   // With a time limit or a target error, passes and photons are upper bounds (0: none).
   const bool limited = s.time_limit_s > 0.0 || s.target_error > 0.0;
   const int64_t lowest = limited ? 0 : 1;
@@ -134,13 +135,17 @@ void read_solver(const spec_node& root, const std::shared_ptr<spec_context>& ctx
   if (merging && !classic)
     for (const char* key : {"alpha", "alpha_cone"})
       if (solver.has(key)) solver.fail_key(key, "is a kernel_schedule 'classic' setting (the schedule is 'adaptive')");
-  if (only("alpha", classic, "an sppm")) s.alpha = solver.number_in("alpha", s.alpha, 0.0, 1.0, true, true);
+  // An alpha near 0 shrinks r^2 by up to that factor per pass: kernels would underflow to 0
+  // within a few dozen passes. The smallest radius and cone keep areas and solid angles normal.
+  if (only("alpha", classic, "an sppm"))
+    s.alpha = solver.number_in("alpha", s.alpha, 0.01, 1.0, false, true);
   if (only("alpha_cone", classic, "an sppm"))
-    s.alpha_cone = solver.number_in("alpha_cone", s.alpha_cone, 0.0, 1.0, true, true);
+    s.alpha_cone = solver.number_in("alpha_cone", s.alpha_cone, 0.01, 1.0, false, true);
   if (only("initial_radius_mm", merging, "an sppm/auto") && solver.has("initial_radius_mm"))
-    s.initial_radius_mm = solver.number_in("initial_radius_mm", std::nullopt, 0.0, 1e9, true);
+    s.initial_radius_mm = solver.length("initial_radius_mm");
   if (only("initial_cone_deg", merging, "an sppm/auto") && solver.has("initial_cone_deg"))
-    s.initial_cone_deg = solver.number_in("initial_cone_deg", std::nullopt, 0.0, 90.0, true, true);
+    s.initial_cone_deg =
+        solver.number_in("initial_cone_deg", std::nullopt, 1e-3, 90.0, false, true);
   if (only("max_specular_depth", merging, "an sppm/auto"))
     s.max_specular_depth = int(solver.integer_in("max_specular_depth", s.max_specular_depth, 1, 100000));
   if (only("cone_gathering", merging, "an sppm/auto")) s.cone_gathering = solver.boolean("cone_gathering", true);
@@ -156,12 +161,14 @@ void read_solver(const spec_node& root, const std::shared_ptr<spec_context>& ctx
 }  // namespace
 
 design load_design(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw spec_error(path + ": cannot open the spec file");
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text;
+  try {
+    text = read_input_file(path, max_spec_bytes, "a spec file");
+  } catch (const input_file_error& e) {
+    throw spec_error(e.what());
+  }
   std::string base = std::filesystem::path(path).parent_path().string();
-  return load_design_from_text(text.str(), path, base.empty() ? "." : base);
+  return load_design_from_text(text, path, base.empty() ? "." : base);
 }
 
 design load_design_from_text(const std::string& text, const std::string& file,
@@ -202,6 +209,7 @@ design load_design_from_text(const std::string& text, const std::string& file,
   report_unknown_keys(*ctx);
   d.scn->commit();
   d.resolved = ctx->resolved;
+  d.inputs = ctx->inputs;
   d.warnings = scene_warnings(*d.scn);
   return d;
 }

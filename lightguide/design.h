@@ -60,6 +60,7 @@ struct design {
   json resolved;  // the spec as used, defaults filled in
   std::vector<variant> variants;  // "base" first, then variants and sweep points
   std::vector<std::string> warnings;  // lightguide/scene_checks.h: runs, but probably wrong
+  std::vector<std::string> inputs;    // files read besides the spec (meshes), as opened
 };
 
 // Throws spec_error ("FILE: /pointer: message") on any problem, including unreadable files.

@@ -1,11 +1,18 @@
 // The only translation unit of the mesh readers that includes CGAL (slow to compile).
 #include "lightguide/mesh_io.h"
 
+#include "core/input_file.h"
+
+#include <CGAL/IO/GOCAD.h>
+#include <CGAL/IO/OFF.h>
+#include <CGAL/IO/PLY.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -22,15 +29,27 @@ namespace {
 using point_list = std::vector<kernel::Point_3>;
 using polygon_list = std::vector<std::vector<std::size_t>>;
 
+// "PATH:LINE: reason" for errors found at a line of a text file.
+[[noreturn]] void fail_at(const std::string& path, size_t line, const std::string& reason) {
+  throw mesh_io_error(path + ":" + std::to_string(line) + ": " + reason);
+}
+
+// The 1-based line of byte `at`.
+size_t line_of(const std::string& data, size_t at) {
+  return 1 + size_t(std::count(data.begin(), data.begin() + std::min(at, data.size()), '\n'));
+}
+
+std::string shown(const std::string& token) {
+  return token.size() > 40 ? token.substr(0, 37) + "..." : token;
+}
+
 // STL, ASCII and binary. Our own rather than CGAL's: CGAL merges points through a std::map
 // while reading, which NaN coordinates corrupt (a NaN vertex silently becomes another one),
 // and it trusts the binary facet count. Every facet gets its own three points here; the caller
 // checks them and merges duplicates. Binary when the size is exactly 84 + 50 x the facet
 // count in the header (some binary files start with "solid" too), else ASCII.
-void read_stl(const std::string& path, point_list& points, polygon_list& polygons) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw mesh_io_error(path + ": cannot open");
-  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+void read_stl(const std::string& path, const std::string& data, point_list& points,
+              polygon_list& polygons) {
   uint32_t count = 0;
   if (data.size() >= 84) std::memcpy(&count, data.data() + 80, 4);  // little-endian, as STL
   if (data.size() >= 84 && data.size() == 84 + 50 * uint64_t(count)) {
@@ -88,25 +107,196 @@ void read_stl(const std::string& path, point_list& points, polygon_list& polygon
   if (!ended) throw mesh_io_error(path + ": ASCII STL without endsolid");
 }
 
+// Whitespace-separated tokens of one line, without its comment.
+std::vector<std::string> tokens_of(const std::string& line) {
+  std::istringstream in(line.substr(0, line.find('#')));
+  std::vector<std::string> t;
+  for (std::string w; in >> w;) t.push_back(w);
+  return t;
+}
+
+// OBJ (v and f; texture, normal, group and material lines are skipped). Our own rather than
+// CGAL's, so that a bad face index is an error naming the line and the index as written: CGAL's
+// reader let index 0 and one past the last vertex through and read "1e20" as "1".
+void read_obj(const std::string& path, const std::string& data, point_list& points,
+              polygon_list& polygons) {
+  // Positive indices may point forward (CGAL allowed it): count the vertices first.
+  size_t total = 0;
+  for (size_t at = 0; at < data.size();) {
+    at = data.find_first_not_of(" \t", at);
+    if (at == std::string::npos) break;
+    if (data[at] == 'v' && at + 1 < data.size() && std::isspace(static_cast<unsigned char>(data[at + 1])) &&
+        data[at + 1] != '\n')
+      ++total;
+    at = data.find('\n', at);
+    if (at == std::string::npos) break;
+    ++at;
+  }
+  std::istringstream in(data);
+  std::string line;
+  for (size_t n = 1; std::getline(in, line); ++n) {
+    const std::vector<std::string> t = tokens_of(line);
+    if (t.empty()) continue;
+    if (t[0] == "v") {
+      if (t.size() < 4) fail_at(path, n, "a vertex needs 3 coordinates");
+      double c[3];
+      for (int k = 0; k < 3; ++k) {
+        char* end = nullptr;
+        c[k] = std::strtod(t[k + 1].c_str(), &end);
+        if (*end != '\0') fail_at(path, n, "'" + shown(t[k + 1]) + "' is not a number");
+      }
+      points.emplace_back(c[0], c[1], c[2]);
+    } else if (t[0] == "f") {
+      std::vector<std::size_t> face;
+      for (size_t k = 1; k < t.size(); ++k) {
+        const std::string index = t[k].substr(0, t[k].find('/'));  // v, v/vt, v//vn, v/vt/vn
+        const auto out_of_range = [&] {
+          fail_at(path, n, "index " + shown(index) + " out of range (the file has " +
+                               std::to_string(total) + " vertices)");
+        };
+        char* end = nullptr;
+        errno = 0;
+        const long long i = std::strtoll(index.c_str(), &end, 10);
+        if (index.empty() || *end != '\0') {
+          // A number but not an integer index (1e20, 2.5) is out of range as well.
+          std::strtod(index.c_str(), &end);
+          if (index.empty() || *end != '\0')
+            fail_at(path, n, "'" + shown(t[k]) + "' is not a vertex index");
+          out_of_range();
+        }
+        if (errno == ERANGE || i == 0) out_of_range();
+        if (i > 0 && uint64_t(i) > total) out_of_range();
+        // Negative: relative to the vertices read so far (-1 is the last one).
+        if (i < 0 && uint64_t(-(i + 1)) >= points.size()) out_of_range();
+        face.push_back(i > 0 ? size_t(i - 1) : size_t(int64_t(points.size()) + i));
+      }
+      if (face.size() < 3)
+        fail_at(path, n, "a face needs at least 3 vertices, this one has " +
+                             std::to_string(face.size()));
+      polygons.push_back(std::move(face));
+    }
+  }
+}
+
+// OFF and PLY headers give element counts that CGAL's readers reserve memory for: a count the
+// file cannot hold (an OFF header claiming 2e9 vertices in 100 bytes) would end in bad_alloc.
+// Every vertex and face takes at least 2 bytes per value in text and 1 in binary files.
+void check_off_header(const std::string& path, const std::string& data) {
+  std::istringstream in(data);
+  std::string line;
+  std::vector<std::pair<std::string, size_t>> words;  // token, line
+  for (size_t n = 1; words.size() < 6 && std::getline(in, line); ++n)
+    for (const std::string& w : tokens_of(line)) words.push_back({w, n});
+  size_t k = 0;
+  if (k < words.size() && words[k].first.find("OFF") != std::string::npos) {
+    if (words[k].first == "nOFF") ++k;  // a dimension follows
+    ++k;
+  }
+  uint64_t count[2];
+  if (k < words.size() && words[k].first == "BINARY") {
+    // The counts follow the header line as big-endian 32-bit integers.
+    const size_t at = data.find('\n', data.find("BINARY")) + 1;
+    if (at == 0 || at + 8 > data.size()) return;  // CGAL reports the short file
+    for (int c = 0; c < 2; ++c) {
+      const auto* b = reinterpret_cast<const unsigned char*>(data.data() + at + 4 * c);
+      count[c] = uint64_t(b[0]) << 24 | uint64_t(b[1]) << 16 | uint64_t(b[2]) << 8 | b[3];
+    }
+  } else {
+    if (k + 1 >= words.size()) return;  // CGAL reports the short header
+    for (int c = 0; c < 2; ++c) {
+      const std::string& w = words[k + size_t(c)].first;
+      char* end = nullptr;
+      errno = 0;
+      const long long v = std::strtoll(w.c_str(), &end, 10);
+      if (*end != '\0' || errno == ERANGE || v < 0)
+        fail_at(path, words[k + size_t(c)].second,
+                "the header's " + std::string(c ? "face" : "vertex") + " count '" + shown(w) +
+                    "' is not a count");
+      count[c] = uint64_t(v);
+    }
+  }
+  // 3 coordinates a vertex, a size and 3 indices a face.
+  if (count[0] > data.size() || count[1] > data.size() ||
+      6 * count[0] + 8 * count[1] > data.size() + 1)
+    fail_at(path, words[k].second,
+            "the header claims " + std::to_string(count[0]) + " vertices and " +
+                std::to_string(count[1]) + " faces; a file of " + std::to_string(data.size()) +
+                " bytes cannot hold them");
+}
+
+void check_ply_header(const std::string& path, const std::string& data) {
+  const size_t header_end = data.find("end_header");
+  if (header_end == std::string::npos) return;  // CGAL reports it
+  const uint64_t body = data.size() - header_end;
+  std::istringstream in(data.substr(0, header_end));
+  std::string line;
+  uint64_t needed = 0, count = 0, properties = 0;
+  size_t element_line = 0;
+  const auto close_element = [&] {
+    if (count <= body) needed += count * std::max<uint64_t>(properties, 1);
+    if (count > body || needed > body)
+      fail_at(path, element_line,
+              "the header declares " + std::to_string(count) +
+                  " elements here; the file's data (" + std::to_string(body) +
+                  " bytes) cannot hold them");
+    count = properties = 0;
+  };
+  for (size_t n = 1; std::getline(in, line); ++n) {
+    const std::vector<std::string> t = tokens_of(line);
+    if (t.size() >= 3 && t[0] == "element") {
+      close_element();
+      char* end = nullptr;
+      errno = 0;
+      const long long v = std::strtoll(t[2].c_str(), &end, 10);
+      if (*end != '\0' || errno == ERANGE || v < 0)
+        fail_at(path, n, "element count '" + shown(t[2]) + "' is not a count");
+      count = uint64_t(v);
+      element_line = n;
+    } else if (!t.empty() && t[0] == "property") {
+      ++properties;
+    }
+  }
+  close_element();
+}
+
 }  // namespace
 
 triangle_mesh read_mesh_file(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw mesh_io_error(path + ": no such file");
+  // Only a regular file within the size limit (not a FIFO, a device or a 2 GiB file).
+  std::string data;
+  try {
+    data = read_input_file(path, max_mesh_bytes, "a mesh file");
+  } catch (const input_file_error& e) {
+    throw mesh_io_error(e.what());
+  }
   point_list points;
   polygon_list polygons;
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".stl") {
-    read_stl(path, points, polygons);
+    read_stl(path, data, points, polygons);
+  } else if (ext == ".obj") {
+    read_obj(path, data, points, polygons);
   } else {
+    // CGAL reads the bytes already read and checked, not the path again.
+    if (ext == ".off") check_off_header(path, data);
+    if (ext == ".ply") check_ply_header(path, data);
+    std::istringstream in(data, std::ios::in | std::ios::binary);
     bool ok = false;
     try {
-      ok = CGAL::IO::read_polygon_soup(path, points, polygons, CGAL::parameters::verbose(false));
+      const auto np = CGAL::parameters::verbose(false);
+      if (ext == ".off") ok = CGAL::IO::read_OFF(in, points, polygons, np);
+      else if (ext == ".ply") ok = CGAL::IO::read_PLY(in, points, polygons, np);
+      else if (ext == ".ts") ok = CGAL::IO::read_GOCAD(in, points, polygons, np);
+      else throw mesh_io_error(path + ": unsupported mesh format (use .stl, .obj, .ply, .off or .ts)");
+    } catch (const std::bad_alloc&) {
+      throw mesh_io_error(path + ": cannot read mesh: out of memory (counts beyond the file?)");
+    } catch (const mesh_io_error&) {
+      throw;
     } catch (const std::exception& e) {
       throw mesh_io_error(path + ": cannot read mesh: " + e.what());
     }
-    if (!ok)
-      throw mesh_io_error(path + ": cannot read mesh (unsupported format or malformed file)");
+    if (!ok) throw mesh_io_error(path + ": cannot read mesh (malformed file)");
   }
   // Before merging: NaN breaks the ordering the merge sorts points by. Indices as in the file.
   for (size_t i = 0; i < points.size(); ++i)

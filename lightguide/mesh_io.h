@@ -1,5 +1,5 @@
-// Reading and writing triangle meshes: STL (ASCII and binary, our reader), OBJ, PLY and OFF
-// (CGAL's IO).
+// Reading and writing triangle meshes: STL (ASCII and binary) and OBJ with our readers, PLY,
+// OFF and GOCAD .ts with CGAL's. Only regular files up to max_mesh_bytes (core/input_file.h).
 #pragma once
 
 #include <stdexcept>
@@ -17,7 +17,8 @@ class mesh_io_error : public std::runtime_error {
 
 // Polygons are fan-triangulated; duplicate points (STL stores each triangle's own) are merged.
 // Throws mesh_io_error naming the file on failure, including non-finite vertices (index as in
-// the file) and faces referring to missing vertices.
+// the file), faces referring to missing vertices ("FILE:LINE: index 1e20 out of range" for
+// OBJ) and header counts the file cannot hold (OFF, PLY).
 triangle_mesh read_mesh_file(const std::string& path);
 // Writes one group per (non-empty) role for OBJ; PLY and STL get plain triangles.
 void write_mesh_file(const std::string& path, const triangle_mesh& m);

@@ -19,7 +19,9 @@
 //              of self-intersections (check_solid_mesh); errors name the file and the face.
 // Generators (keys at the top of lightguide/generators/*.cpp): hollow_mirror_tube,
 // prism_film_pipe, perforated_solid_guide, parabolic_reflector.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 
@@ -31,6 +33,17 @@
 
 namespace lg {
 namespace {
+
+// A mesh file's vertices after "scale": within 1 km of the origin and at least 1 nm across,
+// which double precision resolves (and which covers any light guide).
+constexpr double max_mesh_coordinate_mm = 1e6;
+constexpr double min_mesh_extent_mm = 1e-6;
+
+std::string format_mm(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3g mm", v);
+  return b;
+}
 
 // Plain shapes return a triangle_mesh (converted to a one-part generated_geometry).
 using shape_factory = std::function<generated_geometry(const spec_node&)>;
@@ -95,9 +108,23 @@ const std::vector<std::pair<std::string, shape_factory>>& shape_factories() {
          triangle_mesh m;
          try {
            m = read_mesh_file(p.string());
+           n.context().inputs.push_back(p.string());
          } catch (const mesh_io_error& e) {
            n.fail_key("file", e.what());
          }
+         // Bounded so that scaled coordinates stay finite and faces keep their shape in double
+         // precision (1e300 made every face "degenerate"; 1e-300 would collapse them).
+         vec3 lo = vec3::Constant(HUGE_VAL), hi = vec3::Constant(-HUGE_VAL);
+         for (const vec3& v : m.positions) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+         const double reach = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()) * scale;
+         const double extent = (hi - lo).maxCoeff() * scale;
+         const std::string blame = n.has("scale") ? "scale" : "file";
+         if (!(reach <= max_mesh_coordinate_mm))
+           n.fail_key(blame, "puts vertices " + format_mm(reach) + " from the origin (at most " +
+                                 format_mm(max_mesh_coordinate_mm) + ")");
+         if (!(extent >= min_mesh_extent_mm))
+           n.fail_key(blame, "makes the mesh " + format_mm(extent) + " across (at least " +
+                                 format_mm(min_mesh_extent_mm) + ")");
          for (vec3& v : m.positions) v *= scale;
          return m;
        }},

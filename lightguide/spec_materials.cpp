@@ -3,7 +3,7 @@
 //
 //   type        keys (type, default, unit)
 //   mirror      reflectance (number, required, [0,1]); diffuse_fraction (number, 0, [0,1])
-//   dielectric  ior (number, required, [1, 5]); absorption_per_mm (number, 0, >= 0, 1/mm)
+//   dielectric  ior (number, required, [1, 5]); absorption_per_mm (number, 0, [0, 1e6], 1/mm)
 //   absorber    (none)
 //   lambertian  reflectance (number, required, [0,1])
 //
@@ -32,7 +32,7 @@ const std::vector<std::pair<std::string, material_factory>>& material_factories(
       {"dielectric",
        [](const spec_node& n) {
          const double ior = n.number_in("ior", std::nullopt, 1.0, 5.0);
-         const double a = n.number_in("absorption_per_mm", 0.0, 0.0, HUGE_VAL);
+         const double a = n.number_in("absorption_per_mm", 0.0, 0.0, 1e6);  // 1e6/mm: 1 nm attenuation length
          return make_dielectric(ior, a);
        }},
       {"absorber", [](const spec_node&) { return make_absorber(); }},

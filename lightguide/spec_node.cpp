@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace lg {
@@ -12,6 +13,14 @@ std::string format_number(double v) {
   s.precision(10);
   s << v;
   return s.str();
+}
+
+// "in [lo, hi]", "> lo", ... as the range messages read.
+std::string range_text(double lo, double hi, bool lo_open = false, bool hi_open = false) {
+  if (std::isinf(hi)) return std::string(lo_open ? "> " : ">= ") + format_number(lo);
+  if (std::isinf(lo)) return std::string(hi_open ? "< " : "<= ") + format_number(hi);
+  return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
+         (hi_open ? ")" : "]");
 }
 
 std::string show(const json& v) {
@@ -74,11 +83,72 @@ size_t find_number_token(const std::string& text, const std::string& token) {
   return text.size();
 }
 
+// "line L, column C" of byte `at` (0-based).
+std::string line_column(const std::string& text, size_t at) {
+  size_t line = 1, start = 0;
+  for (size_t i = 0; i < at && i < text.size(); ++i)
+    if (text[i] == '\n') ++line, start = i + 1;
+  return "line " + std::to_string(line) + ", column " + std::to_string(at - start + 1);
+}
+
+// nlohmann keeps the last of duplicate keys silently, so {"radius": 5, ..., "radius": 50} would
+// run with 50 while the reader sees 5. A second pass over text already known to be valid JSON
+// finds them: a stack of objects (keys seen, with their offsets) and arrays (element index).
+void check_duplicate_keys(const std::string& text, const std::string& file) {
+  struct frame {
+    bool object;
+    json::json_pointer at;
+    std::map<std::string, size_t> keys;  // key -> byte offset of its first occurrence
+    std::string key;                     // the current member's key
+    size_t index = 0;                    // the current array element
+  };
+  std::vector<frame> stack;
+  const auto child_pointer = [&] {
+    if (stack.empty()) return json::json_pointer();
+    const frame& f = stack.back();
+    return f.object ? f.at / f.key : f.at / f.index;
+  };
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '{' || c == '[') {
+      stack.push_back({c == '{', child_pointer(), {}, {}, 0});
+    } else if (c == '}' || c == ']') {
+      stack.pop_back();
+    } else if (c == ',' && !stack.empty() && !stack.back().object) {
+      ++stack.back().index;
+    } else if (c == '"') {
+      size_t end = i + 1;
+      while (text[end] != '"') end += text[end] == '\\' ? 2 : 1;
+      const size_t after = text.find_first_not_of(" \t\r\n", end + 1);
+      if (!stack.empty() && stack.back().object && after != std::string::npos && text[after] == ':') {
+        // Escapes decoded, so that "a" and "\u0061" are the same key.
+        const std::string token = text.substr(i, end + 1 - i);
+        const std::string key =
+            token.find('\\') == std::string::npos ? token.substr(1, token.size() - 2)
+                                                   : json::parse(token).get<std::string>();
+        frame& f = stack.back();
+        f.key = key;
+        const auto [it, fresh] = f.keys.emplace(key, i);
+        if (!fresh)
+          throw spec_error(located_message(
+              text, file, i,
+              "duplicate key \"" + key + "\" at " + (f.at / key).to_string() +
+                  " (first at " + line_column(text, it->second) + ")"));
+      }
+      i = end;
+    }
+  }
+}
+
 }  // namespace
 
 json parse_spec_text(const std::string& text, const std::string& file) {
   try {
-    return json::parse(text);
+    json j = json::parse(text);
+    check_duplicate_keys(text, file);
+    return j;
+  } catch (const spec_error&) {
+    throw;
   } catch (const json::parse_error& e) {
     // nlohmann reports a byte offset (1-based, at or just past the problem).
     std::string what = e.what();
@@ -164,17 +234,8 @@ double spec_node::number_in(const std::string& key, std::optional<double> fallba
     if (!std::isfinite(v)) fail_key(key, "must be a finite number, got " + show(j));
     const bool below = lo_open ? v <= lo : v < lo;
     const bool above = hi_open ? v >= hi : v > hi;
-    if (below || above) {
-      std::string range;
-      if (std::isinf(hi))
-        range = std::string(lo_open ? "> " : ">= ") + format_number(lo);
-      else if (std::isinf(lo))
-        range = std::string(hi_open ? "< " : "<= ") + format_number(hi);
-      else
-        range = std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " +
-                format_number(hi) + (hi_open ? ")" : "]");
-      fail_key(key, "must be " + range + ", got " + format_number(v));
-    }
+    if (below || above)
+      fail_key(key, "must be " + range_text(lo, hi, lo_open, hi_open) + ", got " + format_number(v));
   }
   record(key, v);
   return v;
@@ -267,9 +328,31 @@ vec3 spec_node::vector3(const std::string& key, std::optional<vec3> fallback) co
 
 vec3 spec_node::direction(const std::string& key, std::optional<vec3> fallback) const {
   const vec3 v = vector3(key, fallback);
-  const double n = v.norm();
-  if (!(n > 1e-12)) fail_key(key, "must be a non-zero direction");
-  return v / n;
+  // Scaled first: the norm of [1e300, 0, 0] overflows and would give a zero direction.
+  const double m = v.cwiseAbs().maxCoeff();
+  if (!(m > 0.0)) fail_key(key, "must be a non-zero direction");
+  const vec3 u = v / m;
+  return u / u.norm();
+}
+
+vec3 spec_node::point(const std::string& key, std::optional<vec3> fallback) const {
+  const vec3 v = vector3(key, fallback);
+  for (int i = 0; i < 3; ++i)
+    if (!(std::abs(v[i]) <= max_length_mm))
+      throw spec_error(ctx_->file, (member_ptr(key) / size_t(i)).to_string(),
+                       "must be " + range_text(-max_length_mm, max_length_mm) + " mm, got " +
+                           format_number(v[i]));
+  return v;
+}
+
+double spec_node::length(const std::string& key, std::optional<double> fallback,
+                         bool zero_ok) const {
+  if (!zero_ok) return number_in(key, fallback, min_length_mm, max_length_mm);
+  const double v = number_in(key, fallback, 0.0, max_length_mm);
+  if (v != 0.0 && v < min_length_mm)
+    fail_key(key, "must be 0 or " + range_text(min_length_mm, max_length_mm) + " mm, got " +
+                      format_number(v));
+  return v;
 }
 
 std::array<double, 2> spec_node::pair_positive(const std::string& key) const {
@@ -282,6 +365,21 @@ std::array<double, 2> spec_node::pair_positive(const std::string& key) const {
     r[i] = j[i].get<double>();
     if (!std::isfinite(r[i]) || r[i] <= 0.0)
       throw spec_error(ctx_->file, p, "must be > 0, got " + show(j[i]));
+  }
+  record(key, json::array({r[0], r[1]}));
+  return r;
+}
+
+std::array<double, 2> spec_node::pair_in(const std::string& key, double lo, double hi) const {
+  const json& j = member(key);
+  if (!j.is_array() || j.size() != 2) fail_key(key, "must be an array of 2 numbers, got " + show(j));
+  std::array<double, 2> r;
+  for (size_t i = 0; i < 2; ++i) {
+    const auto p = (member_ptr(key) / i).to_string();
+    if (!j[i].is_number()) throw spec_error(ctx_->file, p, "must be a number, got " + show(j[i]));
+    r[i] = j[i].get<double>();
+    if (!(r[i] >= lo && r[i] <= hi))
+      throw spec_error(ctx_->file, p, "must be " + range_text(lo, hi) + ", got " + show(j[i]));
   }
   record(key, json::array({r[0], r[1]}));
   return r;

@@ -10,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 #include <unordered_map>
 
 #include "core/math.h"
@@ -17,6 +18,11 @@
 namespace lg {
 
 using json = nlohmann::json;
+
+// What the arithmetic carries: lengths squared, areas over 4096^2 cells and flux ratios stay
+// far from double's limits (and lux from float's, in the EXR maps) inside these bounds.
+inline constexpr double min_length_mm = 1e-6;  // 1 nm
+inline constexpr double max_length_mm = 1e7;   // 10 km; also bounds every coordinate
 
 // An error in a design spec. what() reads "FILE: /json/pointer: message".
 class spec_error : public std::runtime_error {
@@ -33,6 +39,8 @@ struct spec_context {
   json root;                                               // the parsed spec
   json resolved = json::object();                          // what was used, defaults included
   std::unordered_map<std::string, std::set<std::string>> known;  // pointer -> keys asked for
+  // Files the spec made us read (meshes), as opened: `run --resume` fingerprints them all.
+  mutable std::vector<std::string> inputs;
 };
 
 // Parses JSON text; syntax errors become spec_errors with line, column and a caret.
@@ -72,7 +80,13 @@ class spec_node {
   std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt) const;
   vec3 vector3(const std::string& key, std::optional<vec3> fallback = std::nullopt) const;
   vec3 direction(const std::string& key, std::optional<vec3> fallback = std::nullopt) const;  // unit
+  // A position (mm): each coordinate within +-max_length_mm.
+  vec3 point(const std::string& key, std::optional<vec3> fallback = std::nullopt) const;
   std::array<double, 2> pair_positive(const std::string& key) const;
+  std::array<double, 2> pair_in(const std::string& key, double lo, double hi) const;
+  // A length (mm) in [min_length_mm, max_length_mm]; zero_ok also takes exactly 0.
+  double length(const std::string& key, std::optional<double> fallback = std::nullopt,
+                bool zero_ok = false) const;
   std::array<int64_t, 2> int_pair_in(const std::string& key, int64_t lo, int64_t hi) const;
 
   // Records a resolved value for this node's member (used for computed or inline entries).

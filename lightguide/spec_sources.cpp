@@ -1,15 +1,17 @@
 // Sources in a spec: "sources": [{"type": ..., "flux_lm": ..., ...}].
 //   type             keys (type, default, unit)
-//   point            flux_lm (> 0, lm); position (vec3, mm). Isotropic.
-//   lambertian_disc  flux_lm; center (vec3, mm); normal (vec3); radius (mm, > 0)
+//   point            flux_lm ([1e-12, 1e12], lm); position (vec3, mm). Isotropic.
+//   lambertian_disc  flux_lm; center (vec3, mm); normal (vec3); radius (mm)
 //   lambertian_rect  flux_lm; center; normal; up (vec3, [0,1,0]); size ([w, h], mm)
-//   collimated_disc  flux_lm; center; direction (vec3); radius (mm, > 0);
+//   collimated_disc  flux_lm; center; direction (vec3); radius (mm);
 //                    divergence_deg (deg, 0, [0, 90]): half-angle, uniform in solid angle
 //   surface          flux_lm; geometry (string, a geometry id); role (string, all roles);
 //                    side ("front" | "back" | "inside" | "outside", "front"): Lambertian
 //                    emission spread evenly over the faces, leaving on that side. inside and
 //                    outside need a closed object.
 // Lambertian sources emit from their front side only (the side the normal points to).
+// Lengths are in [1e-6, 1e7] mm, coordinates within +-1e7 mm (lightguide/spec_node.h); flux
+// within 24 orders of magnitude keeps photon weights, lux and their squares finite.
 #include <cmath>
 #include <functional>
 
@@ -23,28 +25,28 @@ using source_factory = std::function<std::unique_ptr<source>(const spec_node&, d
 const std::vector<std::pair<std::string, source_factory>>& source_factories() {
   static const std::vector<std::pair<std::string, source_factory>> table = {
       {"point",
-       [](const spec_node& n, double flux) { return make_point_source(flux, n.vector3("position")); }},
+       [](const spec_node& n, double flux) { return make_point_source(flux, n.point("position")); }},
       {"lambertian_disc",
        [](const spec_node& n, double flux) {
-         const vec3 c = n.vector3("center");
+         const vec3 c = n.point("center");
          const vec3 normal = n.direction("normal");
-         const double r = n.number_in("radius", std::nullopt, 0.0, HUGE_VAL, true);
+         const double r = n.length("radius");
          return make_lambertian_disc(flux, c, normal, r);
        }},
       {"lambertian_rect",
        [](const spec_node& n, double flux) {
-         const vec3 c = n.vector3("center");
+         const vec3 c = n.point("center");
          const vec3 normal = n.direction("normal");
          const vec3 up = n.direction("up", vec3::UnitY());
          if (std::abs(up.dot(normal)) > 1.0 - 1e-9) n.fail_key("up", "must not be parallel to normal");
-         const auto size = n.pair_positive("size");
+         const auto size = n.pair_in("size", min_length_mm, max_length_mm);
          return make_lambertian_rect(flux, c, normal, up, size[0], size[1]);
        }},
       {"collimated_disc",
        [](const spec_node& n, double flux) {
-         const vec3 c = n.vector3("center");
+         const vec3 c = n.point("center");
          const vec3 d = n.direction("direction");
-         const double r = n.number_in("radius", std::nullopt, 0.0, HUGE_VAL, true);
+         const double r = n.length("radius");
          const double div = n.number_in("divergence_deg", 0.0, 0.0, 90.0);
          return make_collimated_disc(flux, c, d, r, div);
        }},
@@ -93,7 +95,7 @@ void read_surface_source(const spec_node& n, build_state& st, double flux) {
 void read_source_entry(const spec_node& entry, build_state& st) {
   entry.require_object();
   const std::string type = entry.string("type");
-  const double flux = entry.number_in("flux_lm", std::nullopt, 0.0, HUGE_VAL, true);
+  const double flux = entry.number_in("flux_lm", std::nullopt, 1e-12, 1e12);
   if (type == "surface") return read_surface_source(entry, st, flux);
   std::string valid;
   for (const auto& [name, make] : source_factories()) {

@@ -27,6 +27,7 @@
 //
 // {"id": "pipe", "type": "hollow_mirror_tube", "material": "silver", "radius": 150,
 //  "path": [{"straight": 1000}, {"bend": {"radius": 400, "angle_deg": 90}}, {"straight": 800}]}
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -107,11 +108,18 @@ void hollow_tube_settings::check() const {
   if (std::abs(up.normalized().dot(axis.normalized())) > 1.0 - 1e-9)
     throw settings_error("/up", "must not be parallel to axis");
   // Rings: one per straight step, bend angle / bend step per bend; 2 triangles per side each.
-  double rings = 0.0;
-  for (const tube_path_step& st : path)
-    rings += st.straight > 0.0 ? 1.0 : std::ceil(st.bend_angle_deg / bend_step_deg);
-  check_triangle_budget(rectangular ? "/bend_step_deg" : "/segments",
-                        rings * 2.0 * (rectangular ? 4 : segments));
+  const auto rings = [&](double step) {
+    double n = 0.0;
+    for (const tube_path_step& st : path)
+      n += st.straight > 0.0 ? 1.0 : std::ceil(st.bend_angle_deg / step);
+    return n;
+  };
+  const double sides = rectangular ? 4 : segments;
+  // Blame the bend step when the default step (2 degrees) would have fitted the budget.
+  const bool step_to_blame =
+      rectangular || rings(std::max(bend_step_deg, 2.0)) * 2.0 * sides <= max_generated_triangles;
+  check_triangle_budget(step_to_blame ? "/bend_step_deg" : "/segments",
+                        rings(bend_step_deg) * 2.0 * sides);
   for (size_t i = 0; i < path.size(); ++i) {
     const tube_path_step& st = path[i];
     const std::string at = "/path/" + std::to_string(i);

@@ -48,14 +48,16 @@ std::vector<fs::path> examples() {
   return v;
 }
 
-// Results are written under temporary names (".NAME.tmpPID", "NAME.partial.exr",
-// "NAME.partial.png") and renamed into place: none may be left in the directory.
+// Results are written into a staging folder (".staging-XXXXXX") under temporary names
+// (".NAME.tmp-...") and moved into place: none may be left in the directory; the only hidden
+// files are the lock and the list of the run's files (cli/output_dir.h).
 void expect_no_temporaries(const fs::path& dir) {
   size_t files = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string n = e.path().filename().string();
     EXPECT_EQ(n.find(".tmp"), std::string::npos) << e.path();
     EXPECT_EQ(n.find(".partial."), std::string::npos) << e.path();
+    if (n == ".lightguide.lock" || n == ".lightguide-files") continue;
     EXPECT_NE(n[0], '.') << e.path();
     ++files;
   }

@@ -2,6 +2,8 @@
 // the top row up (a detector's +y edge, a camera image's top), the PNG preview is the
 // documented tone map (99th percentile to white, sRGB gamma), and a failure that is not a bad
 // spec exits 1 and writes nothing.
+#include <sys/wait.h>
+
 #include <OpenEXR/ImfArray.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -146,19 +148,24 @@ TEST(cli, exr_and_png_hold_the_values_with_the_top_row_up) {
 }
 
 TEST(cli, other_failures_exit_1_and_write_nothing) {
-  // README: exit 1 on any failure that is not a bad spec or bad arguments (2). Here the
-  // output directory cannot be created: its parent is a regular file.
+  // README: exit 1 on any failure that is not a bad spec, bad arguments or an unusable
+  // results folder (2). Here every write fails: a file-size limit of 1 KiB (as a full disk).
   const fs::path dir = lg::test::fresh_dir("outputs", "exit1");
-  std::ofstream(dir / "file") << "not a directory";
-  const auto r = lg::test::run_lightguide(
-      "run " + (fs::path(LIGHTGUIDE_EXAMPLES) / "point_over_plane.json").string() + " -o " +
-      (dir / "file" / "out").string() + " --photons 2000 -q");
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("error: "), std::string::npos) << r.out;
-  EXPECT_EQ(read_text(dir / "file"), "not a directory");
-  size_t entries = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
-  EXPECT_EQ(entries, 1u);
+  const std::string cmd = "ulimit -f 1; " + std::string(LIGHTGUIDE_EXE) + " run " +
+                          (fs::path(LIGHTGUIDE_EXAMPLES) / "point_over_plane.json").string() +
+                          " -o " + (dir / "out").string() + " --photons 2000 -q 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << out;
+  EXPECT_NE(out.find("error: "), std::string::npos) << out;
+  EXPECT_NE(out.find("cannot write"), std::string::npos) << out;
+  for (const auto& e : fs::directory_iterator(dir / "out")) {  // no result and no staging left
+    const std::string n = e.path().filename().string();
+    EXPECT_TRUE(n == ".lightguide.lock") << n;
+  }
 }
 
 }  // namespace

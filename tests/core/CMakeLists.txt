@@ -18,6 +18,7 @@ add_executable(core_tests
   replicate_stats_test.cpp
   kernel_estimate_test.cpp
   run_control_test.cpp
+  input_file_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lightguide_core GTest::gtest_main)
 

@@ -10,6 +10,7 @@ add_executable(lightguide_tests
   perforated_scale_test.cpp
   robustness_test.cpp
   fuzz_regressions_test.cpp
+  input_hardening_test.cpp
 )
 target_include_directories(lightguide_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lightguide_tests PRIVATE lightguide_spec GTest::gtest_main)

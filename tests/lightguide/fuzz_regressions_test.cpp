@@ -55,7 +55,14 @@ void check_meshes(const char* kind) {
       for (const vec3& x : m.positions) ASSERT_TRUE(x.allFinite());
       (void)check_solid_mesh(m);
     } catch (const mesh_io_error& e) {
-      EXPECT_NE(std::string(e.what()).find(p.string() + ": "), std::string::npos) << e.what();
+      // "FILE: reason" or, for text formats, "FILE:LINE: reason".
+      const std::string what = e.what();
+      ASSERT_EQ(what.rfind(p.string() + ":", 0), 0u) << what;
+      const std::string rest = what.substr(p.string().size() + 1);
+      const size_t digits = rest.find_first_not_of("0123456789");
+      EXPECT_TRUE(rest.rfind(" ", 0) == 0 ||
+                  (digits > 0 && digits != std::string::npos && rest.compare(digits, 2, ": ") == 0))
+          << what;
     }
   }
 }

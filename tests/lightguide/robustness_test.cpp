@@ -223,7 +223,7 @@ TEST(spec_values, absurd_values_name_the_pointer) {
   EXPECT_ERROR_STARTS(text_error("\"cells\": [4,4]", "\"cells\": [0,4]"),
                       "spec.json: /detectors/0/cells/0: must be in [1, 4096], got 0");
   EXPECT_ERROR_STARTS(text_error("\"size\": [20,20]", "\"size\": [0,20]"),
-                      "spec.json: /detectors/0/size/0: must be > 0");
+                      "spec.json: /detectors/0/size/0: must be in [1e-06, 10000000], got 0");
   EXPECT_ERROR_STARTS(text_error("\"ior\": 1.49", "\"ior\": 0.5"),
                       "spec.json: /materials/pmma/ior: must be in [1, 5], got 0.5");
   EXPECT_ERROR_STARTS(text_error("\"photons\": 1000", "\"photons\": 0"),
@@ -233,7 +233,7 @@ TEST(spec_values, absurd_values_name_the_pointer) {
   EXPECT_ERROR_STARTS(text_error("\"photons\": 1000", "\"photons\": 100000000000000000000"),
                       "spec.json: /solver/photons: must be in [1, 1000000000000], got 1e+20");
   EXPECT_ERROR_STARTS(text_error("\"flux_lm\": 10", "\"flux_lm\": -10"),
-                      "spec.json: /sources/0/flux_lm: must be > 0, got -10");
+                      "spec.json: /sources/0/flux_lm: must be in [1e-12, 1e+12], got -10");
 }
 
 TEST(spec_values, sweep_grid_size_is_checked_before_it_overflows) {
@@ -287,7 +287,7 @@ TEST(spec_values, huge_generated_meshes_are_refused_before_building) {
        "spec.json: /geometry/0/rings: would make about 2e+10 triangles"},
       {R"("type": "hollow_mirror_tube", "material": "pmma", "radius": 10, "bend_step_deg": 1e-300,
           "path": [{"bend": {"radius": 50, "angle_deg": 90}}])",
-       "spec.json: /geometry/0/segments: would make about 4.61e+304 triangles"},
+       "spec.json: /geometry/0/bend_step_deg: would make about 4.61e+304 triangles"},
       {R"("type": "prism_film_pipe", "material": "pmma", "radius": 10, "length": 100,
           "pitch": 1e-300)",
        "spec.json: /geometry/0/pitch: would make about 6e+09 triangles"},

@@ -151,7 +151,7 @@ TEST(spec, geometry_and_detector_checks) {
   EXPECT_NE(error_of(j).find("/sources: must not be empty"), std::string::npos);
   j = parsed_valid();
   j["sources"][0]["flux_lm"] = 0;
-  EXPECT_NE(error_of(j).find("/sources/0/flux_lm: must be > 0, got 0"), std::string::npos);
+  EXPECT_NE(error_of(j).find("/sources/0/flux_lm: must be in [1e-12, 1e+12], got 0"), std::string::npos);
   j = parsed_valid();
   j.erase("name");
   EXPECT_NE(error_of(j).find("spec.json: /name: is required"), std::string::npos);
@@ -249,6 +249,82 @@ TEST(spec, resolved_spec_loads_again_to_the_same_settings) {
   j["solver"]["photons"] = 5000;  // disagrees with passes x photons_per_pass
   EXPECT_NE(error_of(j).find("/solver/photons_per_pass: photons must equal passes x photons_per_pass"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace lg
+
+namespace lg {
+namespace {
+
+// Issue 11 item 9: detector and camera ids name result files.
+TEST(spec, output_ids_are_portable_file_stems_that_never_collide) {
+  const auto with_second = [](const std::string& id, const std::string& type = "irradiance_plane") {
+    json j = parsed_valid();
+    json d = j["detectors"][0];
+    d["id"] = id;
+    d["absorbing"] = false;
+    if (type == "luminance_meter")
+      d = {{"id", id}, {"type", type}, {"position", {0, 0, 120}}, {"direction", {0, 0, -1}},
+           {"half_angle_deg", 5}};
+    j["detectors"].push_back(d);
+    j["solver"] = {{"method", "sppm"}, {"passes", 2}, {"photons_per_pass", 100}};
+    return j;
+  };
+  EXPECT_EQ(error_of(with_second(std::string(100, 'a'))), "");
+  EXPECT_EQ(error_of(with_second("Exit-2.b_c")), "");
+  EXPECT_NE(error_of(with_second(std::string(101, 'a'))).find("/detectors/1/id: must have 1 to 100"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_second("a\tb")).find("/detectors/1/id: may hold only A-Z a-z 0-9 . _ - (it names "
+                                               "result files), got character 0x09"),
+            std::string::npos);
+  EXPECT_EQ(error_of(with_second("exit_profile")),
+            "spec.json: /detectors/1/id: 'exit_profile' would write exit_profile.csv, a file detector "
+            "'exit' writes too (letter case ignored): choose another id");
+  EXPECT_NE(error_of(with_second("EXIT_GRID")).find("/detectors/1/id: 'EXIT_GRID' would write EXIT_GRID.csv"),
+            std::string::npos);
+  // A meter writes no file of its own; a camera's PNG and CSV count.
+  EXPECT_EQ(error_of(with_second("exit_profile", "luminance_meter")), "");
+}
+
+// Issue 11 item 15: every number within what the arithmetic carries, the pointer named.
+TEST(spec, numbers_are_bounded_to_what_the_arithmetic_carries) {
+  struct edge { const char* pointer; json ok, bad; const char* message; };
+  const edge edges[] = {
+      {"/detectors/0/size/0", 1e-6, 0.9e-6, "must be in [1e-06, 10000000]"},
+      {"/detectors/0/size/1", 1e7, 1.1e7, "must be in [1e-06, 10000000]"},
+      {"/detectors/0/center/2", -1e7, -1.1e7, "must be in [-10000000, 10000000] mm"},
+      {"/sources/0/flux_lm", 1e12, 1.1e12, "must be in [1e-12, 1e+12]"},
+      {"/sources/0/flux_lm", 1e-12, 0.9e-12, "must be in [1e-12, 1e+12]"},
+      {"/sources/0/position/0", 1e7, 1e300, "must be in [-10000000, 10000000] mm"},
+      {"/materials/pmma/absorption_per_mm", 1e6, 1e300, "must be in [0, 1000000]"},
+      {"/solver/confidence", 0.999999, 0.9999999999999999, "must be in [0.5, 0.999999]"},
+  };
+  for (const edge& e : edges) {
+    SCOPED_TRACE(e.pointer);
+    json j = parsed_valid();
+    j[json::json_pointer(e.pointer)] = e.ok;
+    EXPECT_EQ(error_of(j), "");
+    j[json::json_pointer(e.pointer)] = e.bad;
+    EXPECT_NE(error_of(j).find(std::string("spec.json: ") + e.pointer + ": " + e.message), std::string::npos)
+        << error_of(j);
+  }
+  json j = parsed_valid();
+  j["solver"] = {{"method", "sppm"}, {"passes", 2}, {"photons_per_pass", 100}, {"initial_radius_mm", 1e-6}};
+  EXPECT_EQ(error_of(j), "");
+  for (double r : {1e-300, 1e300, 0.9e-6}) {
+    j["solver"]["initial_radius_mm"] = r;
+    EXPECT_NE(error_of(j).find("/solver/initial_radius_mm: must be in [1e-06, 10000000]"), std::string::npos);
+  }
+  j["solver"].erase("initial_radius_mm");
+  j["solver"]["initial_cone_deg"] = 1e-300;
+  EXPECT_NE(error_of(j).find("/solver/initial_cone_deg: must be in [0.001, 90)"), std::string::npos);
+
+  // A huge direction is still a direction (its norm overflowed to infinity: a zero normal).
+  j = parsed_valid();
+  j["detectors"][0]["normal"] = {0, 0, -1e300};
+  const design d = load_design_from_text(j.dump(), "spec.json", ".");
+  EXPECT_NEAR(d.scn->detectors()[0].normal.z(), -1.0, 1e-15);
 }
 
 }  // namespace
