@@ -48,12 +48,7 @@ std::string checkpoint_path(const std::string& dir) {
 
 void write_checkpoint(const std::string& dir, const checkpoint_file& c) {
   std::filesystem::create_directories(dir);
-  byte_writer w;
-  w.text(c.meta.dump());
-  w.text(c.state);
-  const std::string body = w.bytes();
-  write_file_atomic(checkpoint_path(dir),
-                    magic + hex16(fnv1a(body)) + " " + std::to_string(body.size()) + "\n" + body);
+  write_file_atomic(checkpoint_path(dir), checkpoint_bytes(c));
 }
 
 checkpoint_file read_checkpoint(const std::string& dir) {
@@ -61,7 +56,18 @@ checkpoint_file read_checkpoint(const std::string& dir) {
   if (!std::filesystem::exists(path))
     throw checkpoint_error(path + ": no checkpoint (runs write one when interrupted or with "
                                   "--checkpoint-every)");
-  const std::string bytes = read_bytes(path, max_checkpoint_bytes, "a checkpoint");
+  return parse_checkpoint(read_bytes(path, max_checkpoint_bytes, "a checkpoint"), path);
+}
+
+std::string checkpoint_bytes(const checkpoint_file& c) {
+  byte_writer w;
+  w.text(c.meta.dump());
+  w.text(c.state);
+  const std::string body = w.bytes();
+  return magic + hex16(fnv1a(body)) + " " + std::to_string(body.size()) + "\n" + body;
+}
+
+checkpoint_file parse_checkpoint(const std::string& bytes, const std::string& path) {
   const std::string m = magic;
   if (bytes.compare(0, m.size(), magic_v1) == 0)
     throw checkpoint_error(path + ": written by an older lightguide (no checksum); run it afresh");
@@ -81,9 +87,8 @@ checkpoint_file read_checkpoint(const std::string& dir) {
                                            hex16(fnv1a(bytes, line_end + 1)) + " " + std::to_string(length)) != 0)
     throw checkpoint_error(path + ": damaged (checksum mismatch: the file changed after it was "
                                   "written); run it afresh");
-  const size_t sum_end = line_end;
-  const std::string body = bytes.substr(sum_end + 1);
-  byte_reader r(body);
+  const std::string body = bytes.substr(line_end + 1);
+  byte_reader r(body);  // holds a reference: body must outlive it
   checkpoint_file c;
   try {
     c.meta = nlohmann::json::parse(r.text());

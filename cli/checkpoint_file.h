@@ -19,6 +19,11 @@ void write_checkpoint(const std::string& dir, const checkpoint_file& c);
 // Throws checkpoint_error naming the file when it is missing, truncated or not a checkpoint.
 checkpoint_file read_checkpoint(const std::string& dir);
 void remove_checkpoint(const std::string& dir);
+// The file's bytes: magic line, "CHECKSUM LENGTH" line (FNV-1a 64 of the body, in hex, and
+// its size), then the body (header JSON and state, length-prefixed). parse_checkpoint refuses
+// any other bytes with a checkpoint_error naming path.
+std::string checkpoint_bytes(const checkpoint_file& c);
+checkpoint_file parse_checkpoint(const std::string& bytes, const std::string& path);
 // FNV-1a over the file's bytes, as 16 hex digits: resuming refuses a spec that changed.
 std::string file_fingerprint(const std::string& path);
 

@@ -1,5 +1,5 @@
 // libFuzzer target: bytes -> a mesh file (extension from LIGHTGUIDE_FUZZ_MESH_EXT: stl covers
-// ASCII and binary STL, obj) -> read_mesh_file, then the checks a mesh used as a solid gets
+// ASCII and binary STL, obj, off) -> read_mesh_file, then the checks a mesh used as a solid gets
 // (check_closed, check_solid_mesh). A clean rejection is a mesh_io_error or an error message;
 // anything else (another exception, a sanitizer report, a hang) is a finding.
 #include <unistd.h>

@@ -12,6 +12,7 @@ add_library(lightguide_spec
   spec_geometry.cpp
   spec_materials.cpp
   spec_node.cpp
+  spec_parse.cpp
   spec_sources.cpp
   variants.cpp
 )

@@ -33,17 +33,17 @@ namespace lg {
 //   time_limit_s        number   0        >= 0, 0 = none: stop after the pass that crosses it
 //   target_error        number   0        [0, 1), 0 = none: stop once the error bound of every
 //                                         camera mean and detector flux is below this share of it
-//   confidence          number   0.95     (0, 1): of every error bound
+//   confidence          number   0.95     [0.5, 0.999999]: of every error bound
 //   max_bounces         integer  10000    photon surface interactions before termination
 //   batches             integer  16       [2, 1024] photon batches for histogram errors
 //   replicates          integer  8        [2, 256] sppm, auto, path: independent groups of
 //                                         passes for error bars (core/replicate_stats.h)
 //   kernel_schedule     string   "adaptive"  sppm, auto: adaptive | classic (core/kernel_estimate.h)
-//   alpha               number   2/3      classic: (0, 1) surface kernel shrink factor
-//   alpha_cone          number   1/2      classic: (0, 1) cone kernel (4-D) shrink factor
-//   initial_radius_mm   number   auto     > 0: first kernel radius (auto: the eye sample's
+//   alpha               number   2/3      classic: [0.01, 1) surface kernel shrink factor
+//   alpha_cone          number   1/2      classic: [0.01, 1) cone kernel (4-D) shrink factor
+//   initial_radius_mm   number   auto     [1e-6, 1e7]: first kernel radius (auto: the eye sample's
 //                                         footprint; classic: from scene area and photons)
-//   initial_cone_deg    number   auto     (0, 90): first cone half-angle (auto: the footprint;
+//   initial_cone_deg    number   auto     [0.001, 90): first cone half-angle (auto: the footprint;
 //                                         classic: 20 degrees)
 //   max_specular_depth  integer  8        >= 1: specular vertices before merging photons
 //   cone_gathering      boolean  true     false drops paths at the depth limit (pbrt-v4 SPPM)

@@ -4,7 +4,6 @@
 #include "core/input_file.h"
 
 #include <CGAL/IO/GOCAD.h>
-#include <CGAL/IO/OFF.h>
 #include <CGAL/IO/PLY.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
@@ -224,6 +223,91 @@ void check_off_header(const std::string& path, const std::string& data) {
                 " bytes cannot hold them");
 }
 
+// ASCII OFF, our own rather than CGAL's: CGAL converts colours with out-of-range casts (a
+// colour 65025 is undefined behaviour) and trusts its counts. One vertex or face per line, as
+// every writer we know does: a vertex's first three numbers are its position (normals,
+// colours and texture coordinates after them are ignored), a face is "n i1 ... in" with
+// optional colour values after. The header's counts must match what follows.
+void read_off(const std::string& path, const std::string& data, point_list& points,
+              polygon_list& polygons) {
+  std::istringstream in(data);
+  std::string line;
+  size_t n = 0;
+  std::vector<std::string> t;
+  const auto next = [&] {  // the next line with tokens; false at the end
+    while (std::getline(in, line)) {
+      ++n;
+      t = tokens_of(line);
+      if (!t.empty()) return true;
+    }
+    return false;
+  };
+  const auto number = [&](const std::string& w, const char* what) {
+    char* end = nullptr;
+    const double v = std::strtod(w.c_str(), &end);
+    if (w.empty() || *end != '\0' || !std::isfinite(v))
+      fail_at(path, n, std::string(what) + " '" + shown(w) + "' is not a finite number");
+    return v;
+  };
+  const auto count = [&](const std::string& w, const char* what) {
+    char* end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(w.c_str(), &end, 10);
+    if (w.empty() || *end != '\0' || errno == ERANGE || v < 0)
+      fail_at(path, n, std::string("the ") + what + " '" + shown(w) + "' is not a count");
+    return uint64_t(v);
+  };
+  if (!next()) throw mesh_io_error(path + ": empty OFF file");
+  size_t k = 0;
+  const std::string& key = t[0];
+  if (key.size() >= 3 && key.compare(key.size() - 3, 3, "OFF") == 0) {
+    const std::string prefix = key.substr(0, key.size() - 3);
+    if (prefix.find_first_of("4n") != std::string::npos)
+      fail_at(path, n, "'" + shown(key) + "': only 3-D OFF files are read");
+    if (prefix.find_first_not_of("STCN") != std::string::npos)
+      fail_at(path, n, "'" + shown(key) + "' is not an OFF keyword");
+    ++k;
+    if (k < t.size() && t[k] == "BINARY")
+      fail_at(path, n, "binary OFF is not read: write ASCII OFF, STL, OBJ or PLY");
+    if (k == t.size()) {  // the counts are on the next line
+      if (!next()) fail_at(path, n, "the header's counts are missing");
+      k = 0;
+    }
+  }
+  if (t.size() < k + 2) fail_at(path, n, "the header needs a vertex and a face count");
+  const uint64_t nv = count(t[k], "vertex count"), nf = count(t[k + 1], "face count");
+  points.reserve(size_t(std::min<uint64_t>(nv, data.size() / 6)));
+  for (uint64_t v = 0; v < nv; ++v) {
+    if (!next())
+      fail_at(path, n, "the header promises " + std::to_string(nv) + " vertices, the file ends after " +
+                           std::to_string(v));
+    if (t.size() < 3) fail_at(path, n, "a vertex needs 3 coordinates");
+    points.emplace_back(number(t[0], "coordinate"), number(t[1], "coordinate"),
+                        number(t[2], "coordinate"));
+  }
+  for (uint64_t f = 0; f < nf; ++f) {
+    if (!next())
+      fail_at(path, n, "the header promises " + std::to_string(nf) + " faces, the file ends after " +
+                           std::to_string(f));
+    const uint64_t size = count(t[0], "face's vertex count");
+    if (size < 3) fail_at(path, n, "a face needs at least 3 vertices, this one has " + std::to_string(size));
+    if (size > t.size() - 1)
+      fail_at(path, n, "the face claims " + std::to_string(size) + " vertices, the line holds " +
+                           std::to_string(t.size() - 1));
+    std::vector<std::size_t> face;
+    for (uint64_t i = 1; i <= size; ++i) {
+      char* end = nullptr;
+      errno = 0;
+      const long long index = std::strtoll(t[i].c_str(), &end, 10);
+      if (*end != '\0' || errno == ERANGE || index < 0 || uint64_t(index) >= nv)
+        fail_at(path, n, "index " + shown(t[i]) + " out of range (the file has " +
+                             std::to_string(nv) + " vertices, counted from 0)");
+      face.push_back(size_t(index));
+    }
+    polygons.push_back(std::move(face));
+  }
+}
+
 void check_ply_header(const std::string& path, const std::string& data) {
   const size_t header_end = data.find("end_header");
   if (header_end == std::string::npos) return;  // CGAL reports it
@@ -277,16 +361,17 @@ triangle_mesh read_mesh_file(const std::string& path) {
     read_stl(path, data, points, polygons);
   } else if (ext == ".obj") {
     read_obj(path, data, points, polygons);
+  } else if (ext == ".off") {
+    check_off_header(path, data);
+    read_off(path, data, points, polygons);
   } else {
     // CGAL reads the bytes already read and checked, not the path again.
-    if (ext == ".off") check_off_header(path, data);
     if (ext == ".ply") check_ply_header(path, data);
     std::istringstream in(data, std::ios::in | std::ios::binary);
     bool ok = false;
     try {
       const auto np = CGAL::parameters::verbose(false);
-      if (ext == ".off") ok = CGAL::IO::read_OFF(in, points, polygons, np);
-      else if (ext == ".ply") ok = CGAL::IO::read_PLY(in, points, polygons, np);
+      if (ext == ".ply") ok = CGAL::IO::read_PLY(in, points, polygons, np);
       else if (ext == ".ts") ok = CGAL::IO::read_GOCAD(in, points, polygons, np);
       else throw mesh_io_error(path + ": unsupported mesh format (use .stl, .obj, .ply, .off or .ts)");
     } catch (const std::bad_alloc&) {

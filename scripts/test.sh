@@ -12,7 +12,7 @@ if command -v clang++ > /dev/null; then
   cmake -S . -B build-libfuzzer -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DLIGHTGUIDE_BUILD_FUZZ=ON -DLIGHTGUIDE_BUILD_TESTS=OFF -DLIGHTGUIDE_BUILD_BENCH=OFF \
     > build-libfuzzer.log 2>&1 || { cat build-libfuzzer.log; exit 1; }
-  cmake --build build-libfuzzer -j"$(nproc)" --target fuzz_spec_loader fuzz_stl_reader \
+  cmake --build build-libfuzzer -j"$(nproc)" --target fuzz_spec_loader fuzz_stl_reader fuzz_off_reader fuzz_checkpoint \
     fuzz_obj_reader >> build-libfuzzer.log 2>&1 || { tail -n 80 build-libfuzzer.log; exit 1; }
   # One at a time: each fuzzer uses a core, and the smoke time is wall-clock.
   (cd build-libfuzzer && ctest --output-on-failure -L fuzz -j1)

@@ -160,7 +160,11 @@ class merging_integrator final : public integrator {
 
   void restore(const std::string& state) override {
     byte_reader r(state);
-    first_pass_ = int(r.u64());
+    // Checked before it becomes an int: the pass loop starts from it.
+    const uint64_t first = r.u64();
+    if (first > (st_.passes > 0 ? uint64_t(st_.passes) : uint64_t(1'000'000'000)))
+      throw checkpoint_error("checkpoint: its pass count does not fit the run");
+    first_pass_ = int(first);
     std::vector<double> k = r.f64s();
     if (k.size() != kernels_.size() * kernel_state::size)
       throw checkpoint_error("checkpoint does not fit this scene and solver: " +

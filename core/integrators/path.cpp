@@ -25,8 +25,16 @@ class path_integrator final : public integrator {
 
   void restore(const std::string& state) override {
     byte_reader r(state);
-    first_pass_ = int(r.u64());
-    stats_.restore(r.f64s());
+    // Checked before it becomes an int: the pass loop starts from it.
+    const uint64_t first = r.u64();
+    if (first > (st_.passes > 0 ? uint64_t(st_.passes) : uint64_t(1'000'000'000)))
+      throw checkpoint_error("checkpoint: its pass count does not fit the run");
+    first_pass_ = int(first);
+    try {
+      stats_.restore(r.f64s());
+    } catch (const std::invalid_argument& e) {
+      throw checkpoint_error(std::string("checkpoint does not fit: ") + e.what());
+    }
     segments_ = r.u64s();
     if (segments_.size() != layout_.points() || !r.at_end())
       throw checkpoint_error("checkpoint does not fit this scene");

@@ -4,6 +4,7 @@
 // written, damaged checkpoints, inputs changed before a resume, resume from another cwd.
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -124,15 +125,19 @@ TEST(hardening, locked_folder_is_refused_naming_the_holder) {
   EXPECT_NE(read_text(out / ".lightguide.lock").find(": lightguide run " + spec.string()),
             std::string::npos);
 
-  // Two runs started together into one folder: exactly one succeeds, the other exits 2.
+  // A second run into the folder of one that is tracing (10^11 photons: it runs until stopped)
+  // exits 2 naming it; the first, stopped, writes its results there.
   const fs::path both = dir / "both";
-  const fs::path slow = floor_spec(dir, {"floor"}, 6'000'000, "slow.json");
-  r = shell("$LG run " + slow.string() + " -o " + both.string() + " -q & a=$!; sleep 0.3; $LG run " +
-            spec.string() + " -o " + both.string() + " -q; echo second=$?; wait $a; echo first=$?");
+  r = shell("$LG run " + spec.string() + " -o " + both.string() + " -q --photons 100000000000 & a=$!; " +
+            "for i in $(seq 200); do grep -q \"pid $a:\" " + both.string() + "/.lightguide.lock 2>/dev/null && break; sleep 0.05; done; " +
+            "sleep 0.3; $LG run " + spec.string() + " -o " + both.string() + " -q; echo second=$?; " +
+            "kill -TERM $a; wait $a; echo first=$?");
   EXPECT_NE(r.out.find("second=2"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("first=0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("first=130"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("in use by another lightguide (pid "), std::string::npos) << r.out;
-  EXPECT_EQ(json::parse(read_text(both / "summary.json"))["ledger"]["photons"]["emitted"], 6'000'000);
+  const json s = json::parse(read_text(both / "summary.json"));
+  EXPECT_FALSE(s["complete"].get<bool>());
+  EXPECT_GT(s["ledger"]["photons"]["emitted"].get<uint64_t>(), 2000u);
 }
 
 // Item 7: a results folder is replaced as a whole: the files of the earlier run that this run
@@ -373,4 +378,27 @@ TEST(hardening, compare_locks_its_folder_and_removes_stale_variants) {
   ::close(fd);
   EXPECT_EQ(snapshot(out).size(), before.size());
   EXPECT_FALSE(fs::exists(out / "w"));
+}
+
+// Items 16 and 17 from the command line: a spec that is a symlink loop or a FIFO, and an
+// output folder that is a symlink loop, are errors naming the path with exit 2, at once.
+TEST(hardening, symlink_loops_and_fifos_exit_2_naming_the_path) {
+  const fs::path dir = lg::test::fresh_dir("hardening", "loops");
+  fs::create_symlink(dir / "loop.json", dir / "loop.json");
+  auto r = run_lightguide("validate " + (dir / "loop.json").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find((dir / "loop.json").string() + ": too many levels of symbolic links"),
+            std::string::npos) << r.out;
+  ASSERT_EQ(::mkfifo((dir / "fifo.json").c_str(), 0644), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  r = run_lightguide("run " + (dir / "fifo.json").string() + " -o " + (dir / "out").string() + " -q");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("is not a regular file"), std::string::npos) << r.out;
+  EXPECT_LT(seconds_since(t0), 5.0);
+  fs::create_symlink(dir / "out_loop", dir / "out_loop");
+  r = run_lightguide("run " + floor_spec(dir, {"floor"}, 1000).string() + " -o " +
+                     (dir / "out_loop").string() + " -q");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find((dir / "out_loop").string() + ": cannot create the results folder"),
+            std::string::npos) << r.out;
 }

@@ -73,6 +73,9 @@ TEST(fuzz_regressions, stl_files_read_or_fail_cleanly) {
 TEST(fuzz_regressions, obj_files_read_or_fail_cleanly) {
   check_meshes("obj");
 }
+TEST(fuzz_regressions, off_files_read_or_fail_cleanly) {
+  check_meshes("off");
+}
 
 TEST(fuzz_regressions, nan_in_binary_stl_is_reported_not_merged) {
   // CGAL's reader merged the NaN vertex into another one through its point map.

@@ -234,5 +234,24 @@ TEST(input_hardening, area_source_clear_of_or_flush_with_a_surface_does_not_warn
     EXPECT_EQ(warnings_of(src), std::vector<std::string>()) << src;
 }
 
+// Our own OFF reader: colours (even absurd ones) are ignored, indices are checked, binary OFF
+// is refused with a clear message, and header counts must match the lines that follow.
+TEST(input_hardening, off_reader_checks_indices_and_ignores_colours) {
+  const std::string coff = write("colour.off", "COFF\n3 1 0\n0 0 0 65025 0 0 255\n1 0 0 0 255 0 255\n"
+                                               "0 1 0 0 0 255 255\n3 0 1 2 65025 9 9\n");
+  const triangle_mesh m = read_mesh_file(coff);
+  ASSERT_EQ(m.triangles.size(), 1u);
+  EXPECT_EQ(m.positions.size(), 3u);
+  const std::string bad = write("bad_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n");
+  EXPECT_EQ(mesh_error(bad), bad + ":6: index 3 out of range (the file has 3 vertices, counted from 0)");
+  const std::string bin = write("small_binary.off", std::string("OFF BINARY\n\0\0\0\3\0\0\0\1\0\0\0\0", 23) +
+                                                        std::string(60, '\0'));
+  EXPECT_EQ(mesh_error(bin), bin + ":1: binary OFF is not read: write ASCII OFF, STL, OBJ or PLY");
+  const std::string short_file = write("short.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(mesh_error(short_file), short_file + ":6: the header promises 2 faces, the file ends after 1");
+  const std::string nan = write("nan.off", "OFF\n3 1 0\n0 0 nan\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(mesh_error(nan), nan + ":3: coordinate 'nan' is not a finite number");
+}
+
 }  // namespace
 }  // namespace lg
