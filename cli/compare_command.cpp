@@ -23,6 +23,7 @@
 #include "analysis/uniformity.h"
 #include "cli/output_dir.h"
 #include "cli/run_command.h"
+#include "cli/signals.h"
 #include "cli/variant_check.h"
 #include "lightguide/design.h"
 
@@ -152,9 +153,16 @@ std::vector<planned_run> plan(const compare_options& o) {
   } else {
     for (const std::string& spec : o.specs) {
       load_design(spec);  // every spec error before any run
-      std::string name = fs::path(spec).stem().string();
+      // The stem names the run's folder in DIR: never ".", "..", hidden, or compare's files.
+      std::string stem = fs::path(spec).stem().string();
+      std::string lower = stem;
+      for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+      if (stem.empty() || stem[0] == '.' || stem[0] == '-' || lower == "comparison" ||
+          lower == "report.html" || lower == "comparison.csv")
+        stem = "spec-" + stem;
+      std::string name = stem;
       for (int k = 2; std::any_of(runs.begin(), runs.end(), [&](auto& r) { return r.name == name; }); ++k)
-        name = fs::path(spec).stem().string() + "-" + std::to_string(k);
+        name = stem + "-" + std::to_string(k);
       runs.push_back({name, spec, spec});
     }
   }
@@ -162,12 +170,21 @@ std::vector<planned_run> plan(const compare_options& o) {
 }
 
 int run_compare(const compare_options& o) {
+  // Loading every variant can take long and writes nothing: a signal meanwhile ends compare at
+  // once (cli/signals.h), and one just after it stops compare before any run, with nothing
+  // committed, so an earlier comparison in DIR stays as it was.
+  set_loading(true);
   const std::vector<planned_run> runs = plan(o);  // every spec error before anything is written
+  set_loading(false);
   // DIR is locked for the whole comparison (cli/output_dir.h); each variant's run locks its
   // own DIR/<name>/. comparison.csv and report.html are staged and swapped in at the end.
   std::string holder = "lightguide compare";
   for (const std::string& spec : o.specs) holder += " " + spec;
   output_dir out = output_dir::open(o.out, holder + " -o " + o.out);
+  if (o.cancelled()) {
+    std::fprintf(stderr, "compare: interrupted before the first run; nothing was written\n");
+    return exit_interrupted;
+  }
   std::vector<std::string> variant_dirs;
   for (const planned_run& p : runs) {
     variant_dirs.push_back(p.name);
@@ -177,6 +194,12 @@ int run_compare(const compare_options& o) {
     fs::create_directories(dir, ec);
     if (ec) throw std::runtime_error(dir.string() + ": cannot create: " + ec.message());
     write_file_atomic(p.spec, p.variant_spec.dump(2) + "\n");
+  }
+  // A variant folder may hold an earlier comparison's run: its summary.json (the run's commit
+  // record) goes now, so that only a run of this comparison can put one there.
+  for (const planned_run& p : runs) {
+    std::error_code ec;
+    fs::remove(fs::path(o.out) / p.name / "summary.json", ec);
   }
   struct row {
     const planned_run* run;

@@ -86,8 +86,8 @@ int main(int argc, char** argv) {
     if (*run) {
       if (ro.resume.empty() && (ro.spec.empty() || ro.out.empty()))
         throw lg::spec_error("run needs SPEC and -o DIR, or --resume DIR");
-      if (!ro.resume.empty() && !ro.out.empty() &&
-          std::filesystem::path(ro.out).lexically_normal() != std::filesystem::path(ro.resume).lexically_normal())
+      std::error_code ec;
+      if (!ro.resume.empty() && !ro.out.empty() && !std::filesystem::equivalent(ro.out, ro.resume, ec))
         throw lg::spec_error("--resume writes into the run's own directory; drop -o or give the same");
       return lg::run_command(ro);
     }

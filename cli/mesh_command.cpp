@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "cli/signals.h"
 #include "core/shapes.h"
 #include "lightguide/design.h"
 #include "lightguide/mesh_io.h"
@@ -65,6 +66,9 @@ int run_mesh(const mesh_options& o) {
   if (std::filesystem::is_directory(out, ec))
     throw spec_error(o.out + ": is a folder; -o names the mesh file to write");
   const std::filesystem::path parent = out.parent_path().empty() ? "." : out.parent_path();
+  // From here a signal stops nothing half way: the file is written and renamed, then the
+  // command exits 130 (no temporary folder is left behind by an exit in the middle).
+  set_loading(false);
   std::string tmp_dir = (parent / ".lightguide-mesh-XXXXXX").string();
   if (::mkdtemp(tmp_dir.data()) == nullptr)
     throw spec_error(o.out + ": cannot write there: " + std::strerror(errno));
@@ -77,6 +81,10 @@ int run_mesh(const mesh_options& o) {
     throw;
   }
   std::filesystem::remove_all(tmp_dir, ec);
+  if (interrupted().load()) {
+    std::fprintf(stderr, "interrupted: %s was written\n", o.out.c_str());
+    return 130;
+  }
 
   std::printf("%s: %zu objects, %zu triangles -> %s%s\n", o.spec.c_str(), parts.size(), triangles,
               o.out.c_str(), ext == ".obj" ? " (groups id/role)" : "");

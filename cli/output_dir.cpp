@@ -14,6 +14,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "analysis/results.h"
 #include "lightguide/design.h"
 
@@ -44,9 +46,49 @@ bool plain_name(const std::string& n) {
          n.find('\0') == std::string::npos;
 }
 
+// A folder written before manifests existed: what its summary.json (a run) or comparison.csv
+// (a compare) says it wrote.
+std::set<std::string> names_from_records(const fs::path& dir) {
+  std::set<std::string> names;
+  std::error_code ec;
+  if (fs::is_regular_file(fs::symlink_status(dir / "summary.json", ec))) {
+    try {
+      std::ifstream in(dir / "summary.json");
+      const nlohmann::json s = nlohmann::json::parse(in);
+      if (!s.is_object() || !s.contains("ledger")) return names;  // not lightguide's
+      names = {"summary.json", "report.html", "timing.json"};
+      if (s.contains("detectors") && s["detectors"].is_object())
+        for (const auto& [id, _] : s["detectors"].items())
+          for (const char* suffix : {".csv", "_profile.csv", "_grid.csv", ".exr"}) names.insert(id + suffix);
+      if (s.contains("cameras") && s["cameras"].is_object())
+        for (const auto& [id, _] : s["cameras"].items())
+          for (const char* suffix : {".csv", ".exr", ".png"}) names.insert(id + suffix);
+    } catch (const std::exception&) {
+      names.clear();
+    }
+  } else if (fs::is_regular_file(fs::symlink_status(dir / "comparison.csv", ec))) {
+    names = {"comparison.csv", "report.html"};
+    std::ifstream in(dir / "comparison.csv");
+    bool header = true;
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      if (header) {
+        header = false;
+        continue;
+      }
+      names.insert(line.substr(0, line.find(',')));  // the run's folder
+    }
+  }
+  std::set<std::string> plain;
+  for (const auto& n : names)
+    if (plain_name(n) && !is_ours(n)) plain.insert(n);
+  return plain;
+}
+
 std::set<std::string> read_manifest(const fs::path& dir) {
   std::set<std::string> names;
   std::error_code ec;
+  if (!fs::exists(fs::symlink_status(dir / manifest_name, ec))) return names_from_records(dir);
   if (!fs::is_regular_file(fs::symlink_status(dir / manifest_name, ec))) return names;
   std::ifstream in(dir / manifest_name);
   for (std::string line; std::getline(in, line);)
@@ -121,7 +163,8 @@ output_dir output_dir::open(const std::string& dir, const std::string& holder,
 }
 
 output_dir::output_dir(output_dir&& o) noexcept
-    : dir_(std::move(o.dir_)), staging_(std::move(o.staging_)), lock_fd_(o.lock_fd_) {
+    : dir_(std::move(o.dir_)), staging_(std::move(o.staging_)), lock_fd_(o.lock_fd_),
+      swap_started_(o.swap_started_) {
   o.lock_fd_ = -1;
   o.staging_.clear();
 }
@@ -161,6 +204,7 @@ void output_dir::commit(const std::vector<std::string>& in_place) {
   try {
     write_manifest(dir, both);  // a crash from here on leaves every file named somewhere
     std::error_code ec;
+    swap_started_ = true;
     for (const char* r : records) fs::remove(dir / r, ec);
     const auto move_in = [&](const std::string& n) {
       std::error_code e;

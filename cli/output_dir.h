@@ -11,7 +11,8 @@
 // commit(): swaps the staged files in. summary.json is the commit record: the old one goes
 //           first and the new one comes last, so at no moment does a summary.json sit beside
 //           files of another run. Files the previous run wrote (DIR/.lightguide-files) that
-//           this one did not are removed; other files (the user's own) are left alone.
+//           this one did not are removed (a folder from before manifests: the files its
+//           summary.json or comparison.csv names); other files (the user's own) stay.
 #pragma once
 
 #include <string>
@@ -41,11 +42,15 @@ class output_dir {
   void commit(const std::vector<std::string>& in_place = {});
   // Removes the staging folder (a run that fails before commit).
   void discard() noexcept;
+  // True once a commit has begun replacing files (the old summary.json is gone): a failure
+  // after that leaves part of the new run and no summary.json, not the previous results.
+  bool swap_started() const { return swap_started_; }
 
  private:
   output_dir() = default;
   std::string dir_, staging_;
   int lock_fd_ = -1;
+  bool swap_started_ = false;
 };
 
 // True when the folder's entries look like lightguide output (summary.json, comparison.csv,

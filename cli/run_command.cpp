@@ -255,9 +255,11 @@ int run_command(run_options o) {
   // Results come first: a checkpoint that cannot be written is a warning and the run goes on;
   // the one taken on interrupt is written only after the results.
   std::optional<checkpoint_file> pending;
+  bool wrote_checkpoint = false;  // by this run: any other in DIR is stale once it commits
   const auto save_checkpoint = [&](const checkpoint_file& c) {
     try {
       write_checkpoint(o.out, c);
+      wrote_checkpoint = true;
       return true;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "warning: no checkpoint written: %s\n", e.what());
@@ -273,6 +275,13 @@ int run_command(run_options o) {
   rec.out = solver->run(control);
   bar.finish();
 
+  // Stopped before a single photon or pass (a signal just after loading): nothing to show, and
+  // an earlier run's results in DIR stay as they were.
+  if (!resuming && rec.out.passes_done == 0 && rec.out.photons.ledger.emitted == 0 &&
+      o.cancel && o.cancel->load()) {
+    std::fprintf(stderr, "interrupted before tracing started: nothing was written\n");
+    return exit_interrupted;
+  }
   const run_report rep = reduce_run(rec);
   const json& warnings = rep.summary["warnings"];
   for (size_t i = d.warnings.size(); i < warnings.size(); ++i)
@@ -285,8 +294,13 @@ int run_command(run_options o) {
     write_error = e.what();
   }
   const bool saved = pending && save_checkpoint(*pending);
+  // A checkpoint of another run (one interrupted earlier into this folder) must not sit beside
+  // these results, nor be offered for a resume that would replace them.
+  if (!resuming && !wrote_checkpoint && write_error.empty()) remove_checkpoint(o.out);
   if (!write_error.empty()) {
-    std::fprintf(stderr, "error: the results could not be written (the folder keeps the previous ones): %s\n",
+    std::fprintf(stderr, "error: the results could not be written (%s): %s\n",
+                 out.swap_started() ? "the folder holds part of them and no summary.json"
+                                    : "the folder keeps the previous ones",
                  write_error.c_str());
     if (saved) std::fprintf(stderr, "the solver state is saved: lightguide run --resume %s\n", o.out.c_str());
     return 1;

@@ -192,6 +192,10 @@ void replicate_stats::restore(const std::vector<double>& s) {
     throw std::invalid_argument("checkpoint statistics hold " + std::to_string(s.size()) +
                                 " numbers, this run needs " +
                                 std::to_string(passes_.size() + sums_.size()));
+  // Pass counts become ints and every sum a mean: a damaged or crafted state must not reach them.
+  for (size_t i = 0; i < s.size(); ++i)
+    if (!std::isfinite(s[i]) || (i < passes_.size() && (s[i] < 0.0 || s[i] > 1e9)))
+      throw std::invalid_argument("checkpoint statistics hold an impossible value");
   std::copy(s.begin(), s.begin() + long(passes_.size()), passes_.begin());
   std::copy(s.begin() + long(passes_.size()), s.end(), sums_.begin());
 }

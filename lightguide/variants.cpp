@@ -71,6 +71,15 @@ std::vector<variant> read_variants(const spec_node& root) {
       variant v;
       v.name = e.string("name");
       if (v.name.empty()) e.fail_key("name", "must not be empty");
+      // It names the folder DIR/<name>/ beside compare's own files: no ".", "..", hidden names
+      // or the names of those files.
+      if (v.name[0] == '.' || v.name[0] == '-')
+        e.fail_key("name", "must not start with '.' or '-' (it names a folder)");
+      if (v.name.size() > 100) e.fail_key("name", "is longer than 100 characters (it names a folder)");
+      std::string lower = v.name;
+      for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+      if (lower == "comparison.csv" || lower == "report.html")
+        e.fail_key("name", "'" + v.name + "' is the name of a file compare writes");
       for (char c : v.name)
         if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '_')
           e.fail_key("name", "may hold only letters, digits, '.', '-' and '_' (it names a directory)");

@@ -37,6 +37,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 
 #include "core/checkpoint.h"
 #include "core/integrators/merging_eye.h"
@@ -170,7 +171,17 @@ class merging_integrator final : public integrator {
       throw checkpoint_error("checkpoint does not fit this scene and solver: " +
                              std::to_string(k.size() / kernel_state::size) + " kernels, expected " +
                              std::to_string(kernels_.size()));
-    for (size_t i = 0; i < kernels_.size(); ++i) kernels_[i].load(&k[i * kernel_state::size]);
+    // Kernel sizes feed the hash grid's cell size and integer cell coordinates: a damaged or
+    // crafted state must not reach them.
+    for (double x : k)
+      if (!std::isfinite(x)) throw checkpoint_error("checkpoint holds a non-finite kernel value");
+    for (size_t i = 0; i < kernels_.size(); ++i) {
+      const double* ki = &k[i * kernel_state::size];
+      if (ki[0] < 0.0 || ki[1] < 0.0 || ki[1] > 1.0 || ki[9] < 0.0 || ki[11] < 0.0 ||
+          ki[11] > double(first))  // a kernel's pass count is at most the run's
+        throw checkpoint_error("checkpoint holds an impossible kernel (radius, cone or count)");
+      kernels_[i].load(ki);
+    }
     try {
       stats_.restore(r.f64s());
       technique_.restore(r.f64s());
@@ -198,6 +209,8 @@ class merging_integrator final : public integrator {
     eye_index_ = r.f64s();
     if (eye_samples_ < 1 || eye_index_.size() != size_t(st_.replicates))
       throw checkpoint_error("checkpoint does not fit this solver");
+    for (double x : eye_index_)  // sample indices, turned into integers
+      if (!(x >= 0.0 && x < 9e15)) throw checkpoint_error("checkpoint holds an impossible sample index");
     const trace_result t = read_tallies(r, empty_trace_result(s_, st_.batches));
     base_.ledger = t.ledger;
     base_.detectors = t.detectors;

@@ -34,14 +34,14 @@ std::string read_text(const fs::path& p) {
 
 void write_text(const fs::path& p, const std::string& t) { std::ofstream(p, std::ios::binary) << t; }
 
-// A point over a floor: a forward run of n photons into one or more detectors (ids).
+// A point over a floor: a forward run (it stops within a chunk of photons when signalled) of n photons into one or more detectors (ids).
 fs::path floor_spec(const fs::path& dir, const std::vector<std::string>& ids, uint64_t photons,
                     const std::string& name = "spec.json") {
   json j = {{"name", "floor"},
             {"geometry", json::array()},
             {"sources", {{{"type", "point"}, {"flux_lm", 1000}, {"position", {0, 0, 100}}}}},
             {"detectors", json::array()},
-            {"solver", {{"photons", photons}, {"seed", 3}}}};
+            {"solver", {{"method", "forward"}, {"photons", photons}, {"seed", 3}}}};
   for (const auto& id : ids)
     j["detectors"].push_back({{"id", id}, {"type", "irradiance_plane"}, {"center", {0, 0, 0}},
                               {"normal", {0, 0, 1}}, {"size", {400, 400}}, {"cells", {10, 10}}});
@@ -190,7 +190,7 @@ TEST(hardening, unusable_output_paths_are_refused_before_tracing) {
 // Item 8: links planted in the results folder are replaced, never followed.
 TEST(hardening, links_planted_in_the_folder_are_not_followed) {
   const fs::path dir = lg::test::fresh_dir("hardening", "links");
-  const fs::path spec = floor_spec(dir, {"floor"}, 2000);
+  const fs::path spec = floor_spec(dir, {"floor"}, 400'000);
   const fs::path out = dir / "out";
   ASSERT_EQ(run_lightguide("run " + spec.string() + " -o " + out.string() + " -q").code, 0);
   write_text(dir / "victim", "precious");
@@ -205,6 +205,14 @@ TEST(hardening, links_planted_in_the_folder_are_not_followed) {
   for (const char* n : {"summary.json", "report.html", "floor.csv", "checkpoint.lgck"})
     EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(out / n))) << n;
   EXPECT_TRUE(json::parse(read_text(out / "summary.json")).contains("ledger"));
+
+  // A link planted as the lock file is refused, not followed (it would truncate the victim).
+  fs::remove(out / ".lightguide.lock");
+  fs::create_symlink(dir / "victim", out / ".lightguide.lock");
+  r = run_lightguide("run " + spec.string() + " -o " + out.string() + " -q");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("cannot write in the results folder"), std::string::npos) << r.out;
+  EXPECT_EQ(read_text(dir / "victim"), "precious");
 }
 
 // Item 5: a write that fails part way (here a file-size limit: report.html is larger than
@@ -338,6 +346,7 @@ TEST(hardening, failed_swap_leaves_no_summary) {
   const auto r = run_lightguide("run " + spec.string() + " -o " + out.string() + " -q --seed 11");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("report.html: cannot write"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the folder holds part of them and no summary.json"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   for (const auto& n : names(out)) EXPECT_EQ(n.find(".staging-"), std::string::npos) << n;
 }
@@ -376,7 +385,7 @@ TEST(hardening, compare_locks_its_folder_and_removes_stale_variants) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("in use by another lightguide"), std::string::npos) << r.out;
   ::close(fd);
-  EXPECT_EQ(snapshot(out).size(), before.size());
+  EXPECT_EQ(snapshot(out), before);
   EXPECT_FALSE(fs::exists(out / "w"));
 }
 
@@ -395,10 +404,80 @@ TEST(hardening, symlink_loops_and_fifos_exit_2_naming_the_path) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("is not a regular file"), std::string::npos) << r.out;
   EXPECT_LT(seconds_since(t0), 5.0);
+  // A binary file (a NUL byte after valid JSON text) is not read as the text before the NUL.
+  write_text(dir / "nul.json", std::string("{\"name\": \"x\"}\0garbage", 22));
+  r = run_lightguide("validate " + (dir / "nul.json").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("a NUL byte: this is not a JSON text file"), std::string::npos) << r.out;
   fs::create_symlink(dir / "out_loop", dir / "out_loop");
   r = run_lightguide("run " + floor_spec(dir, {"floor"}, 1000).string() + " -o " +
                      (dir / "out_loop").string() + " -q");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find((dir / "out_loop").string() + ": cannot create the results folder"),
             std::string::npos) << r.out;
+}
+
+// Review findings: a checkpoint left by another run goes once this run commits; a folder from
+// before manifests is still replaced as a whole (its summary.json names the files); a variant
+// folder of an earlier comparison loses its summary.json before its new run, so a run that
+// fails leaves no old summary posing as its own; variant names never leave DIR.
+TEST(hardening, no_other_runs_files_survive_in_a_folder) {
+  const fs::path dir = lg::test::fresh_dir("hardening", "stale");
+  const fs::path out = dir / "out";
+  const fs::path a = floor_spec(dir, {"floor"}, 400'000, "a.json");
+  ASSERT_EQ(run_lightguide("run " + a.string() + " -o " + out.string() + " -q --stop-after 2").code, 130);
+  ASSERT_TRUE(fs::exists(out / "checkpoint.lgck"));
+  // Run b (sppm, a 48 x 48 camera: a 2 MB checkpoint, results files under 200 kB) is stopped
+  // under a 1 MiB file-size limit: its results are written, its own checkpoint is not, and
+  // run a's must not stay beside them to be resumed over them.
+  json jb = json::parse(read_text(floor_spec(dir, {"floor"}, 1000, "b.json")));
+  jb["sources"] = {{{"type", "lambertian_disc"}, {"flux_lm", 1000}, {"center", {0, 0, 100}},
+                    {"normal", {0, 0, -1}}, {"radius", 20}}};
+  jb["detectors"].push_back({{"id", "eye"}, {"type", "luminance_camera"}, {"position", {0, 0, 50}},
+                             {"look_at", {0, 0, 100}}, {"fov_deg", 60}, {"pixels", {48, 48}}});
+  jb["solver"] = {{"method", "sppm"}, {"passes", 8}, {"photons_per_pass", 2000}, {"seed", 3}};
+  write_text(dir / "b.json", jb.dump());
+  auto r = shell("ulimit -f 1024; $LG run " + (dir / "b.json").string() + " -o " + out.string() +
+                 " -q --stop-after 1; echo rc=$?");
+  EXPECT_NE(r.out.find("rc=130"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("warning: no checkpoint written"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "eye.csv"));
+  EXPECT_FALSE(fs::exists(out / "checkpoint.lgck")) << "run a's checkpoint beside run b's results";
+  EXPECT_EQ(r.out.find("--resume"), std::string::npos) << r.out;
+
+  // A folder without a manifest (older lightguide): the files its summary names are replaced.
+  const fs::path old = dir / "old";
+  ASSERT_EQ(run_lightguide("run " + floor_spec(dir, {"alpha", "beta"}, 2000, "c.json").string() +
+                           " -o " + old.string() + " -q").code, 0);
+  fs::remove(old / ".lightguide-files");
+  ASSERT_EQ(run_lightguide("run " + floor_spec(dir, {"gamma"}, 2000, "d.json").string() + " -o " +
+                           old.string() + " -q").code, 0);
+  EXPECT_FALSE(fs::exists(old / "alpha.csv"));
+  EXPECT_FALSE(fs::exists(old / "beta_profile.csv"));
+  EXPECT_TRUE(fs::exists(old / "gamma.csv"));
+
+  // Compare: variant "big" fails on its second comparison (a 400 x 400 map under a 2 MiB file
+  // limit); its folder must not keep the first comparison's summary.json.
+  json j = json::parse(read_text(floor_spec(dir, {"floor"}, 2000, "e.json")));
+  j["variants"] = {{{"name", "big"}, {"set", {{"/sources/0/flux_lm", 500}}}}};
+  write_text(dir / "cmp.json", j.dump());
+  const fs::path cmp = dir / "cmp";
+  ASSERT_EQ(run_lightguide("compare " + (dir / "cmp.json").string() + " -o " + cmp.string()).code, 0);
+  ASSERT_TRUE(fs::exists(cmp / "big" / "summary.json"));
+  j["variants"][0]["set"]["/detectors/0/cells"] = {400, 400};
+  write_text(dir / "cmp.json", j.dump());
+  r = shell("ulimit -f 2048; $LG compare " + (dir / "cmp.json").string() + " -o " + cmp.string() +
+            "; echo rc=$?");
+  EXPECT_NE(r.out.find("rc=1"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(cmp / "big" / "summary.json")) << "an old summary poses as the failed run's";
+  EXPECT_NE(read_text(cmp / "comparison.csv").find("failed (exit 1)"), std::string::npos);
+
+  // Variant names that would leave DIR or replace compare's own files.
+  for (const char* name : {"..", ".", ".hidden", "report.html"}) {
+    j["variants"][0]["name"] = name;
+    write_text(dir / "bad.json", j.dump());
+    r = run_lightguide("validate " + (dir / "bad.json").string());
+    EXPECT_EQ(r.code, 2) << name << ": " << r.out;
+    EXPECT_NE(r.out.find("/variants/0/name"), std::string::npos) << name << ": " << r.out;
+  }
 }
