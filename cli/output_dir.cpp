@@ -55,7 +55,7 @@ std::set<std::string> names_from_records(const fs::path& dir) {
     try {
       std::ifstream in(dir / "summary.json");
       const nlohmann::json s = nlohmann::json::parse(in);
-      if (!s.is_object() || !s.contains("ledger")) return names;  // not lightguide's
+      if (!s.is_object() || !s.contains("ledger") || !s.contains("solver")) return names;  // not ours
       names = {"summary.json", "report.html", "timing.json"};
       if (s.contains("detectors") && s["detectors"].is_object())
         for (const auto& [id, _] : s["detectors"].items())
@@ -106,6 +106,16 @@ void write_manifest(const fs::path& dir, const std::set<std::string>& names) {
   throw spec_error(dir + ": " + what);
 }
 
+// A summary.json of lightguide's: a JSON object with a ledger and a solver entry (someone
+// else's file of that name does not make a folder ours to replace).
+bool lightguide_summary(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(p, ec)) || fs::file_size(p, ec) > (64u << 20)) return false;
+  std::ifstream in(p);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_object() && j.contains("ledger") && j.contains("solver");
+}
+
 }  // namespace
 
 bool looks_like_output(const std::string& dir, const std::string& keep) {
@@ -114,7 +124,8 @@ bool looks_like_output(const std::string& dir, const std::string& keep) {
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
     if (n == keep) continue;
-    if (is_ours(n) || is_record(n) || n == "checkpoint.lgck") return true;
+    if (is_ours(n) || n == "comparison.csv" || n == "checkpoint.lgck") return true;
+    if (n == "summary.json" && lightguide_summary(e.path())) return true;
     any = true;
   }
   return !any;

@@ -436,6 +436,7 @@ void write_mesh_file(const std::string& path, const std::vector<named_mesh>& par
       }
       base += m.positions.size();
     }
+    out.close();  // a full disk often shows only when the buffer is flushed
     if (!out) throw mesh_io_error(path + ": write failed");
     return;
   }

@@ -122,7 +122,9 @@ def sync_tree(src, dst, skip_top=()):
                     os.remove(b)
                 os.symlink(os.readlink(a), b)
             elif not (os.path.isfile(b) and filecmp.cmp(a, b, shallow=False)):
-                shutil.copy2(a, b)
+                # A fresh mtime (not copy2's), so that make rebuilds from it even when the copy
+                # holds objects built later than the source was last edited.
+                shutil.copy(a, b)
     for folder, dirs, files in os.walk(dst, topdown=False):
         for name in files + dirs:
             p = os.path.normpath(os.path.join(folder, name))

@@ -114,8 +114,10 @@ TEST(hardening, locked_folder_is_refused_naming_the_holder) {
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
   const std::string holder = "pid 4242: lightguide run other.json -o out\n";
   ASSERT_EQ(::write(fd, holder.data(), holder.size()), ssize_t(holder.size()));
-  auto r = run_lightguide("run " + spec.string() + " -o " + out.string() + " -q --photons 1000000000000");
-  EXPECT_EQ(r.code, 2) << r.out;
+  // (10^12 photons, under a 30 s timeout: a program that ignored the lock would trace on.)
+  auto r = shell("timeout 30 $LG run " + spec.string() + " -o " + out.string() +
+                 " -q --photons 1000000000000; echo rc=$?");
+  EXPECT_NE(r.out.find("rc=2\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("in use by another lightguide (pid 4242: lightguide run other.json -o out)"),
             std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out / "summary.json"));
@@ -168,6 +170,8 @@ TEST(hardening, unusable_output_paths_are_refused_before_tracing) {
   write_text(dir / "a_file", "x");
   fs::create_directories(dir / "foreign");
   write_text(dir / "foreign" / "thesis.tex", "years of work");
+  fs::create_directories(dir / "foreign_summary");  // someone else's summary.json
+  write_text(dir / "foreign_summary" / "summary.json", "{\"total\": 3}");
   const std::string long_name(300, 'n');
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"/", "refusing to write results into the root folder"},
@@ -175,15 +179,18 @@ TEST(hardening, unusable_output_paths_are_refused_before_tracing) {
       {(dir / "a_file" / "sub").string(), "cannot create the results folder"},
       {"/proc/self/lightguide_out", "cannot create the results folder"},
       {(dir / long_name).string(), "cannot create the results folder"},
-      {(dir / "foreign").string(), "does not look like lightguide output"}};
+      {(dir / "foreign").string(), "does not look like lightguide output"},
+      {(dir / "foreign_summary").string(), "does not look like lightguide output"}};
   for (const auto& [out, message] : cases) {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = run_lightguide("run " + spec + " -o " + out);
-    EXPECT_EQ(r.code, 2) << out << ": " << r.out;
+    // Under a timeout: a program that accepted the folder would trace 10^12 photons.
+    const auto r = shell("timeout 20 $LG run " + spec + " -o " + out + "; echo rc=$?");
+    EXPECT_NE(r.out.find("rc=2\n"), std::string::npos) << out << ": " << r.out;
     EXPECT_NE(r.out.find(message), std::string::npos) << out << ": " << r.out;
     EXPECT_LT(seconds_since(t0), 5.0) << out << ": refused only after tracing";
   }
   EXPECT_EQ(names(dir / "foreign"), std::set<std::string>{"thesis.tex"});
+  EXPECT_EQ(names(dir / "foreign_summary"), std::set<std::string>{"summary.json"});
   EXPECT_EQ(read_text(dir / "a_file"), "x");
 }
 
@@ -250,6 +257,12 @@ TEST(hardening, unwritable_checkpoint_does_not_cost_the_results) {
   EXPECT_FALSE(s["complete"].get<bool>());
   EXPECT_GT(s["ledger"]["photons"]["emitted"].get<uint64_t>(), 0u);
   EXPECT_TRUE(fs::exists(out / "report.html"));
+
+  // Results first: on interrupt the checkpoint is written after every result file.
+  const fs::path order = dir / "order";
+  ASSERT_EQ(run_lightguide("run " + spec.string() + " -o " + order.string() + " -q --stop-after 2").code, 130);
+  for (const char* n : {"summary.json", "report.html", "floor.csv", "timing.json"})
+    EXPECT_LE(fs::last_write_time(order / n), fs::last_write_time(order / "checkpoint.lgck")) << n;
 
   r = run_lightguide("run " + spec.string() + " -o " + out.string() + " -q --checkpoint-every 1");
   EXPECT_EQ(r.code, 0) << r.out;

@@ -166,6 +166,18 @@ TEST(cli, other_failures_exit_1_and_write_nothing) {
     const std::string n = e.path().filename().string();
     EXPECT_TRUE(n == ".lightguide.lock") << n;
   }
+
+  // The same for `mesh`, whose write failure reaches main's handler of runtime errors.
+  const std::string mesh = "ulimit -f 1; " + std::string(LIGHTGUIDE_EXE) + " mesh " +
+                           (fs::path(LIGHTGUIDE_EXAMPLES) / "pmma_rod_led.json").string() + " -o " +
+                           (dir / "rod.obj").string() + " 2>&1";
+  p = popen(mesh.c_str(), "r");
+  out.clear();
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int mesh_status = pclose(p);
+  EXPECT_TRUE(WIFEXITED(mesh_status) && WEXITSTATUS(mesh_status) == 1) << out;
+  EXPECT_NE(out.find("error: "), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "rod.obj"));
 }
 
 }  // namespace
