@@ -228,21 +228,11 @@ double spec_node::length(const std::string& key, std::optional<double> fallback,
 }
 
 std::array<double, 2> spec_node::pair_positive(const std::string& key) const {
-  const json& j = member(key);
-  if (!j.is_array() || j.size() != 2) fail_key(key, "must be an array of 2 numbers, got " + show(j));
-  std::array<double, 2> r;
-  for (size_t i = 0; i < 2; ++i) {
-    const auto p = (member_ptr(key) / i).to_string();
-    if (!j[i].is_number()) throw spec_error(ctx_->file, p, "must be a number, got " + show(j[i]));
-    r[i] = j[i].get<double>();
-    if (!std::isfinite(r[i]) || r[i] <= 0.0)
-      throw spec_error(ctx_->file, p, "must be > 0, got " + show(j[i]));
-  }
-  record(key, json::array({r[0], r[1]}));
-  return r;
+  return pair_in(key, 0.0, HUGE_VAL, true);  // JSON holds no infinity: finite by construction
 }
 
-std::array<double, 2> spec_node::pair_in(const std::string& key, double lo, double hi) const {
+std::array<double, 2> spec_node::pair_in(const std::string& key, double lo, double hi,
+                                         bool lo_open) const {
   const json& j = member(key);
   if (!j.is_array() || j.size() != 2) fail_key(key, "must be an array of 2 numbers, got " + show(j));
   std::array<double, 2> r;
@@ -250,8 +240,8 @@ std::array<double, 2> spec_node::pair_in(const std::string& key, double lo, doub
     const auto p = (member_ptr(key) / i).to_string();
     if (!j[i].is_number()) throw spec_error(ctx_->file, p, "must be a number, got " + show(j[i]));
     r[i] = j[i].get<double>();
-    if (!(r[i] >= lo && r[i] <= hi))
-      throw spec_error(ctx_->file, p, "must be " + range_text(lo, hi) + ", got " + show(j[i]));
+    if (!((lo_open ? r[i] > lo : r[i] >= lo) && r[i] <= hi))
+      throw spec_error(ctx_->file, p, "must be " + range_text(lo, hi, lo_open) + ", got " + show(j[i]));
   }
   record(key, json::array({r[0], r[1]}));
   return r;

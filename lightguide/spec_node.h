@@ -83,7 +83,8 @@ class spec_node {
   // A position (mm): each coordinate within +-max_length_mm.
   vec3 point(const std::string& key, std::optional<vec3> fallback = std::nullopt) const;
   std::array<double, 2> pair_positive(const std::string& key) const;
-  std::array<double, 2> pair_in(const std::string& key, double lo, double hi) const;
+  std::array<double, 2> pair_in(const std::string& key, double lo, double hi,
+                                bool lo_open = false) const;
   // A length (mm) in [min_length_mm, max_length_mm]; zero_ok also takes exactly 0.
   double length(const std::string& key, std::optional<double> fallback = std::nullopt,
                 bool zero_ok = false) const;

@@ -4,19 +4,37 @@
 #include <zlib.h>
 
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <cstdlib>
 #include <stdexcept>
 
 namespace lg::test {
 
-command_result run_lightguide(const std::string& args) {
-  const std::string cmd = std::string(LIGHTGUIDE_EXE) + " " + args + " 2>&1";
+namespace {
+command_result run_command(const std::string& cmd) {
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
   while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+}  // namespace
+
+command_result run_lightguide(const std::string& args) {
+  return run_command(std::string(LIGHTGUIDE_EXE) + " " + args + " 2>&1");
+}
+
+command_result run_shell(const std::string& script) {
+  return run_command("LG=" + std::string(LIGHTGUIDE_EXE) + " bash -c '" + script + "' 2>&1");
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 std::filesystem::path fresh_dir(const std::string& prefix, const std::string& name) {

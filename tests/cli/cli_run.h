@@ -15,6 +15,11 @@ struct command_result {
 
 // Runs `lightguide ARGS` through the shell.
 command_result run_lightguide(const std::string& args);
+// Runs a bash script with $LG set to the lightguide command (background runs, signals, ulimit).
+command_result run_shell(const std::string& script);
+
+// A file's bytes ("" when it cannot be read).
+std::string read_text(const std::filesystem::path& p);
 
 // An empty directory under the temporary directory, named after the test.
 std::filesystem::path fresh_dir(const std::string& prefix, const std::string& name);

@@ -21,12 +21,7 @@ json read_json(const fs::path& p) {
   return json::parse(in);
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using lg::test::read_text;
 
 // Every null in summary.json (outside the echoed spec) must have KEY_reason beside it.
 void expect_nulls_explained(const json& j, const std::string& where) {

@@ -23,14 +23,10 @@ using nlohmann::json;
 
 namespace {
 
+using lg::test::read_text;
 using lg::test::run_lightguide;
+const auto shell = lg::test::run_shell;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 void write_text(const fs::path& p, const std::string& t) { std::ofstream(p, std::ios::binary) << t; }
 
@@ -68,16 +64,6 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// Runs a shell script with $LG set to the lightguide command; returns its exit code and output.
-lg::test::command_result shell(const std::string& script) {
-  const std::string cmd = "LG=" + std::string(LIGHTGUIDE_EXE) + " bash -c '" + script + "' 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
 
 }  // namespace
 

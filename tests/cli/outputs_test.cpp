@@ -2,8 +2,6 @@
 // the top row up (a detector's +y edge, a camera image's top), the PNG preview is the
 // documented tone map (99th percentile to white, sRGB gamma), and a failure that is not a bad
 // spec exits 1 and writes nothing.
-#include <sys/wait.h>
-
 #include <OpenEXR/ImfArray.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -151,15 +149,11 @@ TEST(cli, other_failures_exit_1_and_write_nothing) {
   // README: exit 1 on any failure that is not a bad spec, bad arguments or an unusable
   // results folder (2). Here every write fails: a file-size limit of 1 KiB (as a full disk).
   const fs::path dir = lg::test::fresh_dir("outputs", "exit1");
-  const std::string cmd = "ulimit -f 1; " + std::string(LIGHTGUIDE_EXE) + " run " +
-                          (fs::path(LIGHTGUIDE_EXAMPLES) / "point_over_plane.json").string() +
-                          " -o " + (dir / "out").string() + " --photons 2000 -q 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << out;
+  const auto r = lg::test::run_shell(
+      "ulimit -f 1; $LG run " + (fs::path(LIGHTGUIDE_EXAMPLES) / "point_over_plane.json").string() +
+      " -o " + (dir / "out").string() + " --photons 2000 -q");
+  const std::string& out = r.out;
+  EXPECT_EQ(r.code, 1) << out;
   EXPECT_NE(out.find("error: "), std::string::npos) << out;
   EXPECT_NE(out.find("cannot write"), std::string::npos) << out;
   for (const auto& e : fs::directory_iterator(dir / "out")) {  // no result and no staging left
@@ -168,15 +162,11 @@ TEST(cli, other_failures_exit_1_and_write_nothing) {
   }
 
   // The same for `mesh`, whose write failure reaches main's handler of runtime errors.
-  const std::string mesh = "ulimit -f 1; " + std::string(LIGHTGUIDE_EXE) + " mesh " +
-                           (fs::path(LIGHTGUIDE_EXAMPLES) / "pmma_rod_led.json").string() + " -o " +
-                           (dir / "rod.obj").string() + " 2>&1";
-  p = popen(mesh.c_str(), "r");
-  out.clear();
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int mesh_status = pclose(p);
-  EXPECT_TRUE(WIFEXITED(mesh_status) && WEXITSTATUS(mesh_status) == 1) << out;
-  EXPECT_NE(out.find("error: "), std::string::npos) << out;
+  const auto m = lg::test::run_shell("ulimit -f 1; $LG mesh " +
+                                     (fs::path(LIGHTGUIDE_EXAMPLES) / "pmma_rod_led.json").string() +
+                                     " -o " + (dir / "rod.obj").string());
+  EXPECT_EQ(m.code, 1) << m.out;
+  EXPECT_NE(m.out.find("error: "), std::string::npos) << m.out;
   EXPECT_FALSE(fs::exists(dir / "rod.obj"));
 }
 
