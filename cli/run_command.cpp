@@ -112,7 +112,8 @@ json checkpoint_meta(const run_options& o, const design& d, const std::string& s
   for (const std::string& f : d.inputs)
     inputs.push_back({{"file", std::filesystem::absolute(f).lexically_normal().string()},
                       {"fingerprint", file_fingerprint(f)}});
-  json m{{"format", 3},
+  // Format 4: the path and auto states carry the lens guide (core/primary_guide.h).
+  json m{{"format", 4},
          {"spec", spec_path},
          {"spec_as_given", spec_as_given},
          {"spec_fingerprint", file_fingerprint(spec_path)},
@@ -134,7 +135,7 @@ checkpoint_file prepare_resume(run_options& o, std::string& spec_as_given) {
   const json& m = c.meta;
   const std::string where = checkpoint_path(o.resume);
   try {
-    if (m.at("format").get<int>() != 3)
+    if (m.at("format").get<int>() != 4)
       throw checkpoint_error(where + ": written by another version of lightguide; run it afresh");
     o.spec = m.at("spec").get<std::string>();
     spec_as_given = m.at("spec_as_given").get<std::string>();

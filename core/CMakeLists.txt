@@ -17,6 +17,7 @@ add_library(lightguide_core
   integrators/path.cpp
   kernel_estimate.cpp
   path_sampler.cpp
+  primary_guide.cpp
   replicate_stats.cpp
   solver_settings.cpp
   surface_regions.cpp

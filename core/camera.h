@@ -39,39 +39,50 @@ struct luminance_camera {
 
   vec3 forward() const { return (look_at - position).normalized(); }
 
+  // The camera's axes and image half-sizes, computed once per camera for the per-sample calls.
+  struct frame_axes {
+    vec3 f, r, u;
+    double half_w = 0.0, half_h = 0.0;
+  };
+  frame_axes axes() const {
+    frame_axes a;
+    a.f = forward();
+    a.r = a.f.cross(up).normalized();
+    a.u = a.r.cross(a.f);
+    a.half_h = std::tan(0.5 * deg_to_rad(fov_deg));
+    a.half_w = a.half_h * double(width) / double(height);
+    return a;
+  }
+
   // Direction through image point (x, y) in pixel units, x right, y down, (0, 0) the top-left,
   // through the centre of the lens.
-  vec3 ray_direction(double x, double y) const {
-    const vec3 f = forward();
-    const vec3 r = f.cross(up).normalized();
-    const vec3 u = r.cross(f);
-    const double half_h = std::tan(0.5 * deg_to_rad(fov_deg));
-    const double half_w = half_h * double(width) / double(height);
-    const double sx = (2.0 * x / width - 1.0) * half_w;
-    const double sy = (1.0 - 2.0 * y / height) * half_h;
-    return (f + sx * r + sy * u).normalized();
+  vec3 ray_direction(double x, double y) const { return ray_direction(axes(), x, y); }
+  vec3 ray_direction(const frame_axes& a, double x, double y) const {
+    const double sx = (2.0 * x / width - 1.0) * a.half_w;
+    const double sy = (1.0 - 2.0 * y / height) * a.half_h;
+    return (a.f + sx * a.r + sy * a.u).normalized();
   }
 
   // The ray of image point (x, y) (pixel units; for a meter [0,1)^2 picks a direction in the
   // cone) and lens sample (lu, lv) in [0,1)^2.
   camera_ray generate_ray(double x, double y, double lu, double lv) const {
-    const vec3 f = forward();
-    const vec3 r = f.cross(up).normalized();
-    const vec3 u = r.cross(f);
+    return generate_ray(axes(), x, y, lu, lv);
+  }
+  camera_ray generate_ray(const frame_axes& a, double x, double y, double lu, double lv) const {
     vec3 o = position;
     if (aperture_radius_mm > 0.0) {
       const Eigen::Vector2d p = sample_uniform_disc(lu, lv) * aperture_radius_mm;
-      o += p.x() * r + p.y() * u;
+      o += p.x() * a.r + p.y() * a.u;
     }
     if (kind == camera_kind::meter) {
       // Uniform over the projected solid angle of the cone: a uniform disc of radius sin(a).
       const Eigen::Vector2d q = sample_uniform_disc(x, y) * std::sin(deg_to_rad(half_angle_deg));
       const double z = safe_sqrt(1.0 - q.squaredNorm());
-      return {o, (q.x() * r + q.y() * u + z * f).normalized()};
+      return {o, (q.x() * a.r + q.y() * a.u + z * a.f).normalized()};
     }
-    const vec3 d = ray_direction(x, y);
+    const vec3 d = ray_direction(a, x, y);
     if (aperture_radius_mm <= 0.0) return {o, d};
-    const vec3 focus = position + d * (focus_distance_mm / d.dot(f));
+    const vec3 focus = position + d * (focus_distance_mm / d.dot(a.f));
     return {o, (focus - o).normalized()};
   }
 

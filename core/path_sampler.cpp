@@ -10,16 +10,30 @@ path_sampler::path_sampler(const scene& s, int max_depth) : s_(s), max_depth_(ma
     const vec3 n = d.front_normal(0.0, 0.0);
     detector_media_.push_back(s.media_at(scene::offset_origin(d.surface_point(0.0, 0.0), n, n)));
   }
-  for (const auto& c : s.cameras()) camera_media_.push_back(s.media_at(c.position));
+  for (const auto& c : s.cameras()) {
+    camera_media_.push_back(s.media_at(c.position));
+    camera_axes_.push_back(c.axes());
+  }
 }
 
-double path_sampler::camera_sample(size_t c, int pixel, sample_stream& u, uint64_t& segments) const {
+double path_sampler::camera_sample(size_t c, int pixel, sample_stream& u, uint64_t& segments,
+                                   primary_guide* guide, size_t guided) const {
   const auto& cam = s_.cameras()[c];
-  const auto [jx, jy, lu, lv] = u.get4d();
-  const camera_ray r =
-      cam.generate_ray(cam.kind == camera_kind::meter ? jx : pixel % cam.width + jx,
-                       cam.kind == camera_kind::meter ? jy : pixel / cam.width + jy, lu, lv);
-  return radiance(r.o, r.d, camera_media_[c], true, u, segments);
+  auto [jx, jy, lu, lv] = u.get4d();
+  const bool meter = cam.kind == camera_kind::meter, lens = cam.aperture_radius_mm > 0.0;
+  primary_guide::warped w{0.0, 0.0, 1.0, 0};
+  if (guide && guide->active()) {
+    double& a = lens ? lu : jx;
+    double& b = lens ? lv : jy;
+    w = guide->warp(guided, a, b);
+    a = w.a;
+    b = w.b;
+  }
+  const camera_ray r = cam.generate_ray(camera_axes_[c], meter ? jx : pixel % cam.width + jx,
+                                        meter ? jy : pixel / cam.width + jy, lu, lv);
+  const double v = radiance(r.o, r.d, camera_media_[c], true, u, segments) / w.pdf;
+  if (guide && guide->active()) guide->record(guided, w.cell, v);
+  return v;
 }
 
 double path_sampler::detector_sample(size_t d, int cell, sample_stream& u, uint64_t& segments) const {

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/primary_guide.h"
 #include "core/sampler.h"
 #include "core/scene.h"
 
@@ -23,8 +24,11 @@ class path_sampler {
  public:
   path_sampler(const scene& s, int max_depth);
 
-  // Luminance (cd/m^2) of one sample of pixel `pixel` of camera c.
-  double camera_sample(size_t camera, int pixel, sample_stream& u, uint64_t& segments) const;
+  // Luminance (cd/m^2) of one sample of pixel `pixel` of camera c. With a guide, the lens (or,
+  // without an aperture, the position in the pixel) is drawn from guide pixel `guided`'s density
+  // and the sample recorded there (core/primary_guide.h).
+  double camera_sample(size_t camera, int pixel, sample_stream& u, uint64_t& segments,
+                       primary_guide* guide = nullptr, size_t guided = 0) const;
   // Illuminance (lux) of one sample of cell `cell` of detector d: a point uniform in the cell,
   // E = light sampled directly plus pi x the radiance of a cosine-sampled ray.
   double detector_sample(size_t detector, int cell, sample_stream& u, uint64_t& segments) const;
@@ -42,6 +46,7 @@ class path_sampler {
   const scene& s_;
   int max_depth_;
   std::vector<media_stack> camera_media_, detector_media_;
+  std::vector<luminance_camera::frame_axes> camera_axes_;
 };
 
 }  // namespace lg

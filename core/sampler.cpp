@@ -99,15 +99,30 @@ uint32_t sobol32(uint32_t i, int d) {
   return x;
 }
 
+uint32_t stream_keys::get(int m) {
+  if (!((filled_ >> m) & 1u)) {
+    key_[m] = hash32(seed_, point_, uint64_t(m));
+    filled_ |= uint64_t(1) << m;
+  }
+  return key_[m];
+}
+
 sample_stream::sample_stream(uint64_t seed, uint64_t point, uint64_t index)
     : seed_(seed), point_(point), index_(index),
       rng_(seed, hash_combine(0x5a3c1e0full + point, index)) {}
 
+sample_stream::sample_stream(stream_keys& keys, uint64_t index)
+    : sample_stream(keys.seed(), keys.point(), index) {
+  keys_ = &keys;
+}
+
+uint32_t sample_stream::key(int m) { return keys_ ? keys_->get(m) : hash32(seed_, point_, uint64_t(m)); }
+
 double sample_stream::get1d() {
   if (dim_ >= stratified_dims || index_ > UINT32_MAX) return rng_.uniform();
   const int d = dim_++;
-  const uint32_t i = block_permute32(uint32_t(index_), hash32(seed_, point_, 2 * d));
-  return to_unit(owen_scramble32(reverse_bits32(i), hash32(seed_, point_, 2 * d + 1)));
+  const uint32_t i = block_permute32(uint32_t(index_), key(2 * d));
+  return to_unit(owen_scramble32(reverse_bits32(i), key(2 * d + 1)));
 }
 
 std::array<double, 2> sample_stream::get2d() {
@@ -118,9 +133,9 @@ std::array<double, 2> sample_stream::get2d() {
   }
   const int d = dim_;
   dim_ += 2;
-  const uint32_t i = block_permute32(uint32_t(index_), hash32(seed_, point_, 2 * d));
-  return {to_unit(owen_scramble32(reverse_bits32(i), hash32(seed_, point_, 2 * d + 1))),
-          to_unit(owen_scramble32(sobol_dim1(i), hash32(seed_, point_, 2 * d + 3)))};
+  const uint32_t i = block_permute32(uint32_t(index_), key(2 * d));
+  return {to_unit(owen_scramble32(reverse_bits32(i), key(2 * d + 1))),
+          to_unit(owen_scramble32(sobol_dim1(i), key(2 * d + 3)))};
 }
 
 }  // namespace lg
@@ -136,10 +151,10 @@ std::array<double, 4> sample_stream::get4d() {
   }
   const int d = dim_;
   dim_ += 4;
-  const uint32_t i = block_permute32(uint32_t(index_), hash32(seed_, point_, 2 * d));
+  const uint32_t i = block_permute32(uint32_t(index_), key(2 * d));
   std::array<double, 4> r;
   for (int k = 0; k < 4; ++k)
-    r[std::size_t(k)] = to_unit(owen_scramble32(sobol32(i, k), hash32(seed_, point_, 2 * d + 1 + 2 * k)));
+    r[std::size_t(k)] = to_unit(owen_scramble32(sobol32(i, k), key(2 * d + 1 + 2 * k)));
   return r;
 }
 

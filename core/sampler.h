@@ -25,11 +25,32 @@
 
 namespace lg {
 
+inline constexpr int sample_stratified_dims = 24;
+
+// The scrambling seeds of one point's dimensions, hashed once for all of its samples (they
+// depend on (seed, point) only; hashing them per sample cost a fifth of a path sample). Filled
+// as the dimensions are first used; one object per thread.
+class stream_keys {
+ public:
+  static constexpr int count = 2 * sample_stratified_dims;
+  stream_keys(uint64_t seed, uint64_t point) : seed_(seed), point_(point) {}
+  uint64_t seed() const { return seed_; }
+  uint64_t point() const { return point_; }
+  uint32_t get(int m);
+
+ private:
+  uint64_t seed_, point_;
+  uint64_t filled_ = 0;
+  uint32_t key_[count];
+};
+
 class sample_stream {
  public:
-  static constexpr int stratified_dims = 24;
+  static constexpr int stratified_dims = sample_stratified_dims;
 
   sample_stream(uint64_t seed, uint64_t point, uint64_t index);
+  // The same stream as sample_stream(keys.seed(), keys.point(), index); `keys` must outlive it.
+  sample_stream(stream_keys& keys, uint64_t index);
 
   double get1d();
   std::array<double, 2> get2d();
@@ -42,6 +63,8 @@ class sample_stream {
  private:
   uint64_t seed_, point_;
   uint64_t index_;
+  stream_keys* keys_ = nullptr;  // key(m) = hash of (seed, point, m), cached there if given
+  uint32_t key(int m);
   int dim_ = 0;
   pcg32 rng_;
 };

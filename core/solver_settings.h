@@ -42,6 +42,8 @@ struct solver_settings {
   // Eye paths (path, and the eye side of auto).
   int samples_per_pass = 1;  // path: samples per pixel or cell per pass
   int max_depth = 1000;      // vertices per eye path
+  bool guiding = true;       // path, auto: camera samples drawn from learned lens densities
+                             // (core/primary_guide.h)
 
   // Throws std::invalid_argument naming the key when fields contradict each other.
   void check() const;

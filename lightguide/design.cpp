@@ -92,6 +92,8 @@ void read_solver(const spec_node& root, const std::shared_ptr<spec_context>& ctx
   only("replicates", !forward, "an eye-path");
   if (only("samples_per_pass", path, "a path"))
     s.samples_per_pass = int(solver.integer_in("samples_per_pass", 1, 1, 1'000'000));
+  if (only("guiding", path || s.method == solver_method::automatic, "a path/auto"))
+    s.guiding = solver.boolean("guiding", s.guiding);
   if (only("max_depth", !forward, "an eye-path"))
     s.max_depth = int(solver.integer_in("max_depth", s.max_depth, 1, 1'000'000));
   if (only("photons_per_pass", merging, "an sppm/auto")) {

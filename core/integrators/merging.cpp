@@ -157,6 +157,8 @@ class merging_integrator final : public integrator {
     camera_limits_.s_min = 1e-12;
     camera_limits_.s_max = std::max(0.25, std::pow(std::sin(deg_to_rad(eye_.init_cone_deg)), 2));
     base_ = tracer(s, photon_settings()).make_tallies();
+    if (auto_ && st.guiding) guide_ = primary_guide(layout_.camera_images());
+    epoch_index_.assign(size_t(st.replicates), 0.0);
   }
 
   void restore(const std::string& state) override {
@@ -211,6 +213,20 @@ class merging_integrator final : public integrator {
       throw checkpoint_error("checkpoint does not fit this solver");
     for (double x : eye_index_)  // sample indices, turned into integers
       if (!(x >= 0.0 && x < 9e15)) throw checkpoint_error("checkpoint holds an impossible sample index");
+    guide_samples_ = r.f64();
+    guide_next_ = r.f64();
+    guide_epoch_ = r.u64();
+    epoch_index_ = r.f64s();
+    if (epoch_index_.size() != eye_index_.size() || !(guide_samples_ >= 0.0 && guide_next_ >= 0.0))
+      throw checkpoint_error("checkpoint does not fit this solver");
+    for (size_t i = 0; i < epoch_index_.size(); ++i)
+      if (!(epoch_index_[i] >= 0.0 && epoch_index_[i] <= eye_index_[i]))
+        throw checkpoint_error("checkpoint holds an impossible sample index");
+    try {
+      guide_.restore(r.f64s());
+    } catch (const std::invalid_argument& e) {
+      throw checkpoint_error(std::string("checkpoint does not fit: ") + e.what());
+    }
     const trace_result t = read_tallies(r, empty_trace_result(s_, st_.batches));
     base_.ledger = t.ledger;
     base_.detectors = t.detectors;
@@ -248,7 +264,16 @@ class merging_integrator final : public integrator {
       const uint64_t seed = hash_combine(st_.seed, uint64_t(r));
       // Replicate r's stratified sequences continue where its last pass stopped.
       const uint64_t index = uint64_t(eye_index_[size_t(r)]);
+      if (r == 0 && guide_.active() && guide_samples_ >= guide_next_) {
+        guide_.rebuild();
+        guide_next_ = 2.0 * guide_samples_;
+        ++guide_epoch_;
+        epoch_index_ = eye_index_;
+      }
+      const uint64_t path_seed = guide_epoch_ > 0 ? hash_combine(seed, 0x6e70c400ull + guide_epoch_) : seed;
+      const uint64_t path_index = index - uint64_t(epoch_index_[size_t(r)]);
       eye_index_[size_t(r)] += double(eye_samples_);
+      if (guide_.active()) guide_samples_ += double(eye_samples_ - 1);
       // Pass weights: camera pixels by their eye samples; detector cells by the photons when
       // their histogram carries most of the weight.
       stats_.set_pass_weight(1, double(eye_samples_));
@@ -265,9 +290,12 @@ class merging_integrator final : public integrator {
               const size_t q = layout_.detector_points() + (k - detector_slots_);
               const point_ref ref = layout_.locate(q);
               double sum = 0.0;
+              const bool guided = guide_.guided(k - detector_slots_);
+              stream_keys keys(guided ? path_seed : seed, q);
               for (int j = 1; j < eye_samples_; ++j) {
-                sample_stream u(seed, q, index + uint64_t(j));
-                sum += ps_.camera_sample(ref.index, ref.local, u, slot_segments[k]);
+                sample_stream u(keys, (guided ? path_index : index) + uint64_t(j));
+                sum += ps_.camera_sample(ref.index, ref.local, u, slot_segments[k], &guide_,
+                                         k - detector_slots_);
               }
               rec[k].extra = sum;
             }
@@ -855,6 +883,11 @@ class merging_integrator final : public integrator {
     w.u64(uint64_t(eye_samples_));
     w.f64(last_target_);
     w.f64s(eye_index_);
+    w.f64(guide_samples_);
+    w.f64(guide_next_);
+    w.u64(guide_epoch_);
+    w.f64s(epoch_index_);
+    w.f64s(guide_.state());
     trace_result t = photons_so_far(local);
     t.photons_requested = st_.passes > 0 && !adapt_photons_ ? uint64_t(st_.passes) * photons_ : t.ledger.emitted;
     write_tallies(w, t);
@@ -874,6 +907,14 @@ class merging_integrator final : public integrator {
   int eye_samples_ = 1;            // auto: eye samples per camera pixel and pass
   double last_target_ = 0.0;       // auto: the last round's share of merging work
   std::vector<double> eye_index_;  // per replicate: eye samples of its sequences used so far
+  // auto: lens densities of the path samples (core/primary_guide.h), rebuilt at the start of a
+  // round once their count per pixel has doubled; each rebuild starts an epoch whose guided
+  // path samples come from a new scramble, indexed from the replicate's index at its start
+  // (see path.cpp).
+  primary_guide guide_;
+  double guide_samples_ = 0.0, guide_next_ = double(primary_guide_first);
+  uint64_t guide_epoch_ = 0;
+  std::vector<double> epoch_index_;
   std::vector<double> light_;       // auto, per pixel this round: light, and what only photons find
   replicate_stats split_;           // auto, per pixel: the merging sample (less `only`), path samples
   std::vector<double> split_hits_;  // auto, per pixel: passes in which each found light

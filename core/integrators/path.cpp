@@ -21,7 +21,9 @@ class path_integrator final : public integrator {
  public:
   path_integrator(const scene& s, const solver_settings& st)
       : s_(s), st_(st), layout_(s), ps_(s, st.max_depth),
-        stats_(layout_.points(), st.replicates), segments_(layout_.points(), 0) {}
+        stats_(layout_.points(), st.replicates), segments_(layout_.points(), 0) {
+    if (st.guiding) guide_ = primary_guide(layout_.camera_images());
+  }
 
   void restore(const std::string& state) override {
     byte_reader r(state);
@@ -36,6 +38,14 @@ class path_integrator final : public integrator {
       throw checkpoint_error(std::string("checkpoint does not fit: ") + e.what());
     }
     segments_ = r.u64s();
+    guide_next_ = r.u64();
+    guide_epoch_ = r.u64();
+    epoch_base_ = r.u64();
+    try {
+      guide_.restore(r.f64s());
+    } catch (const std::invalid_argument& e) {
+      throw checkpoint_error(std::string("checkpoint does not fit: ") + e.what());
+    }
     if (segments_.size() != layout_.points() || !r.at_end())
       throw checkpoint_error("checkpoint does not fit this scene");
   }
@@ -50,16 +60,34 @@ class path_integrator final : public integrator {
       const int r = p % R;
       const uint64_t seed = hash_combine(st_.seed, uint64_t(r));
       const uint64_t base = uint64_t(p / R) * uint64_t(st_.samples_per_pass);
+      // New lens densities at the start of a round once the samples per pixel have doubled,
+      // so every replicate of a round draws from the same one. A guided pixel's samples come
+      // from a new scramble for each density: a stratified sample is placed where the earlier
+      // ones were not, so drawn from a density learnt from them it would be biased (+1 % on
+      // the rod). Uniform pixels keep their one progressive sequence.
+      const uint64_t done = uint64_t(p) * uint64_t(st_.samples_per_pass);
+      if (r == 0 && guide_.active() && done >= guide_next_) {
+        guide_.rebuild();
+        guide_next_ = 2 * done;
+        ++guide_epoch_;
+        epoch_base_ = base;
+      }
+      const uint64_t guided_seed = guide_epoch_ > 0 ? hash_combine(seed, 0x6e70c400ull + guide_epoch_) : seed;
+      const size_t cameras_from = layout_.detector_points();
       arena.execute([&] {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, layout_.points(), 64), [&](const auto& range) {
           _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
           _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
           for (size_t k = range.begin(); k != range.end(); ++k) {
             double v = 0.0;
+            const bool guided = k >= cameras_from && guide_.guided(k - cameras_from);
+            stream_keys keys(guided ? guided_seed : seed, k);
+            const uint64_t first = guided ? base - epoch_base_ : base;
             for (int j = 0; j < st_.samples_per_pass; ++j) {
-              sample_stream u(seed, k, base + uint64_t(j));
+              sample_stream u(keys, first + uint64_t(j));
               const point_ref ref = layout_.locate(k);
-              v += ref.camera ? ps_.camera_sample(ref.index, ref.local, u, segments_[k])
+              v += ref.camera ? ps_.camera_sample(ref.index, ref.local, u, segments_[k], &guide_,
+                                                  k - cameras_from)
                               : ps_.detector_sample(ref.index, ref.local, u, segments_[k]);
             }
             pass[k] = v / st_.samples_per_pass;
@@ -74,6 +102,10 @@ class path_integrator final : public integrator {
       w.u64(uint64_t(passes_done));
       w.f64s(stats_.state());
       w.u64s(segments_);
+      w.u64(guide_next_);
+      w.u64(guide_epoch_);
+      w.u64(epoch_base_);
+      w.f64s(guide_.state());
       return w.bytes();
     };
     const pass_loop_result loop =
@@ -100,6 +132,9 @@ class path_integrator final : public integrator {
   path_sampler ps_;
   replicate_stats stats_;
   std::vector<uint64_t> segments_;
+  primary_guide guide_;
+  uint64_t guide_next_ = primary_guide_first;  // samples per pixel at the next rebuild
+  uint64_t guide_epoch_ = 0, epoch_base_ = 0;   // rebuilds so far; replicate index at the last
   int first_pass_ = 0;
 };
 

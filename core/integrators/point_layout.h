@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/integrator.h"
+#include "core/primary_guide.h"
 #include "core/replicate_stats.h"
 
 namespace lg {
@@ -35,6 +36,12 @@ class point_layout {
   }
 
   size_t points() const { return points_; }
+  // The camera pixels (after the detector cells) as images, for core/primary_guide.h.
+  std::vector<primary_guide::image> camera_images() const {
+    std::vector<primary_guide::image> out;
+    for (const auto& c : s_.cameras()) out.push_back({c.width, c.height});
+    return out;
+  }
   size_t detector_points() const { return detector_points_; }
   size_t detector_offset(size_t d) const { return offsets_[d]; }
   size_t camera_offset(size_t c) const { return offsets_[s_.detectors().size() + c]; }

@@ -1,0 +1,87 @@
+// Guided sampling of two primary dimensions of every camera pixel: the lens disc of a
+// thin-lens camera or a meter with an aperture, else the position in the pixel (the direction
+// in a meter's cone). A small LED seen through a lens and a light guide reaches a pixel only
+// through a few spots of the lens, one per image of the LED in the guide's kaleidoscope, each a
+// fraction of a millimetre across: uniform lens samples find it a few per cent of the time,
+// which left the path tracer at parity with Cycles on the 1 mm rod scene of DESIGN.md.
+//
+// Each pixel keeps a G x G histogram over [0,1)^2 of its samples' values (the sum of f / p in
+// a cell estimates N times the cell's integral of f, whatever densities drew the samples).
+// The integrator calls rebuild() at fixed sample counts (the same for every thread count);
+// the new density of a pixel is
+//   p = a + (1 - a) G^2 h,  h the histograms of the pixel and its 8 neighbours (the light of
+//       neighbouring pixels comes through nearly the same spots of the lens; 1.5x less MSE
+//       than each pixel on its own), each cell shared equally with its 4 neighbours, normalised;
+//   a = max(a_min, k / (k + hits)),  hits the pooled samples that found light,
+// so a pixel that has seen little light stays near uniform and no region is ever left out
+// (p >= a_min): the estimate f / p is unbiased for every density. A pixel where at least a
+// quarter of the pooled samples found light is left uniform: guiding could gain at most 4x
+// there, and a noisy density over light that fills the pixel only adds noise (a pixel inside
+// an emitter would no longer read exactly Le). Samples are warped through the
+// density's inverse CDF (the row by b, then the column within the row by a), a monotone map in
+// each coordinate, so stratified points stay stratified.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace lg {
+
+// Samples per pixel (all replicates) at the first rebuild; later ones each time it doubles.
+inline constexpr uint64_t primary_guide_first = 32;
+
+class primary_guide {
+ public:
+  static constexpr double a_min = 0.2;    // smallest uniform share of a density
+  static constexpr double hits_half = 16; // k: hits at which a pixel's density is half guided
+  static constexpr double max_hit_share = 0.25;  // guided only below this share of hits
+
+  struct image {
+    int width, height;
+  };
+
+  primary_guide() = default;  // guides nothing
+  // The pixels of `images` one after the other, row-major; G from the memory budget (16, 8 or
+  // 4; 0: too many pixels to guide).
+  explicit primary_guide(const std::vector<image>& images);
+
+  bool active() const { return g_ > 0; }
+  // Whether pixel k's density is not uniform (its samples must then come from a scramble
+  // that drew none of the samples the density was learnt from).
+  bool guided(size_t k) const { return g_ > 0 && guided_[k] != 0; }
+  int bins() const { return g_; }
+
+  struct warped {
+    double a, b;    // the warped point in [0,1)^2
+    double pdf;     // its density (1: uniform)
+    int cell;       // histogram cell of the warped point
+  };
+  warped warp(size_t pixel, double a, double b) const;
+  // A sample's value (f / p) in its cell; every sample must be recorded. Distinct pixels may
+  // be recorded from different threads at once.
+  void record(size_t pixel, int cell, double value);
+  // New densities from everything recorded so far.
+  void rebuild();
+
+  std::vector<double> state() const;
+  // Throws std::invalid_argument when the state does not fit this guide.
+  void restore(const std::vector<double>& state);
+
+ private:
+  void rebuild_pixel(size_t image, int x, int y, std::vector<double>& h);
+
+  int g_ = 0;
+  size_t pixels_ = 0;
+  std::vector<image> images_;
+  std::vector<size_t> image_offset_;
+  std::vector<double> sum_;      // per pixel, G^2 cells: sum of recorded values
+  std::vector<uint64_t> hits_;   // per pixel: recorded values > 0
+  std::vector<uint64_t> samples_;  // per pixel: recorded values
+  std::vector<float> cell_p_;    // per pixel, G^2 cells: cell probabilities (sum 1)
+  std::vector<float> row_p_;     // per pixel, G rows: row probabilities
+  std::vector<uint8_t> guided_;  // per pixel: 0 while uniform
+  std::vector<double> blur_;     // rebuild's scratch
+};
+
+}  // namespace lg
