@@ -22,12 +22,11 @@ double path_sampler::camera_sample(size_t c, int pixel, sample_stream& u, uint64
   auto [jx, jy, lu, lv] = u.get4d();
   const bool meter = cam.kind == camera_kind::meter, lens = cam.aperture_radius_mm > 0.0;
   primary_guide::warped w{0.0, 0.0, 1.0, 0};
+  if (!lens) guide = nullptr;  // inside a pixel, stratified samples do well
   if (guide && guide->active()) {
-    double& a = lens ? lu : jx;
-    double& b = lens ? lv : jy;
-    w = guide->warp(guided, a, b);
-    a = w.a;
-    b = w.b;
+    w = guide->warp(guided, lu, lv);
+    lu = w.a;
+    lv = w.b;
   }
   const camera_ray r = cam.generate_ray(camera_axes_[c], meter ? jx : pixel % cam.width + jx,
                                         meter ? jy : pixel / cam.width + jy, lu, lv);

@@ -24,9 +24,9 @@ class path_sampler {
  public:
   path_sampler(const scene& s, int max_depth);
 
-  // Luminance (cd/m^2) of one sample of pixel `pixel` of camera c. With a guide, the lens (or,
-  // without an aperture, the position in the pixel) is drawn from guide pixel `guided`'s density
-  // and the sample recorded there (core/primary_guide.h).
+  // Luminance (cd/m^2) of one sample of pixel `pixel` of camera c. With a guide and a lens
+  // (or a meter's aperture), the lens point is drawn from guide pixel `guided`'s density and the
+  // sample recorded there (core/primary_guide.h).
   double camera_sample(size_t camera, int pixel, sample_stream& u, uint64_t& segments,
                        primary_guide* guide = nullptr, size_t guided = 0) const;
   // Illuminance (lux) of one sample of cell `cell` of detector d: a point uniform in the cell,

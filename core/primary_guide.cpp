@@ -55,10 +55,7 @@ primary_guide::primary_guide(const std::vector<image>& images) : images_(images)
 }
 
 primary_guide::warped primary_guide::warp(size_t k, double a, double b) const {
-  if (g_ == 0 || !guided_[k]) {
-    const int ix = std::min(g_ - 1, int(a * g_)), iy = std::min(g_ - 1, int(b * g_));
-    return {a, b, 1.0, g_ > 0 ? iy * g_ + ix : 0};
-  }
+  if (g_ == 0 || !guided_[k]) return {a, b, 1.0, g_ > 0 ? cell_of(a, b) : 0};
   const size_t n = size_t(g_) * size_t(g_);
   const float* rows = &row_p_[k * size_t(g_)];
   double fy = 0.0, fx = 0.0;

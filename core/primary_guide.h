@@ -1,9 +1,9 @@
-// Guided sampling of two primary dimensions of every camera pixel: the lens disc of a
-// thin-lens camera or a meter with an aperture, else the position in the pixel (the direction
-// in a meter's cone). A small LED seen through a lens and a light guide reaches a pixel only
-// through a few spots of the lens, one per image of the LED in the guide's kaleidoscope, each a
-// fraction of a millimetre across: uniform lens samples find it a few per cent of the time,
-// which left the path tracer at parity with Cycles on the 1 mm rod scene of DESIGN.md.
+// Guided sampling of the lens disc of every pixel of a thin-lens camera (or of a meter's
+// aperture); pinholes are not guided (inside a pixel, stratified samples do well). A small LED
+// seen through a lens and a light guide reaches a pixel only through a few spots of the lens,
+// one per image of the LED in the guide's kaleidoscope, each a fraction of a millimetre
+// across: uniform lens samples find it a few per cent of the time, which left the path tracer
+// at parity with Cycles on the 1 mm rod scene of DESIGN.md.
 //
 // Each pixel keeps a G x G histogram over [0,1)^2 of its samples' values (the sum of f / p in
 // a cell estimates N times the cell's integral of f, whatever densities drew the samples).
@@ -16,12 +16,18 @@
 // so a pixel that has seen little light stays near uniform and no region is ever left out
 // (p >= a_min): the estimate f / p is unbiased for every density. A pixel where at least a
 // quarter of the pooled samples found light is left uniform: guiding could gain at most 4x
-// there, and a noisy density over light that fills the pixel only adds noise (a pixel inside
-// an emitter would no longer read exactly Le). Samples are warped through the
-// density's inverse CDF (the row by b, then the column within the row by a), a monotone map in
-// each coordinate, so stratified points stay stratified.
+// there, and a noisy density over light that fills the lens only adds noise. Samples are
+// warped through the density's inverse CDF (the row by b, then the column within the row by
+// a), a monotone map in each coordinate, so stratified points stay stratified within a
+// density.
+//
+// Measured (tests/core/lens_guiding_test.cpp, bench/cycles): the rod 1.7-2x less MSE at 256 to
+// 2048 samples per pixel, a 4 % spot of the lens 2x less; where the light comes through one
+// compact spot that stratified uniform samples already resolve, up to 1.8x more. The solver
+// key "guiding": false turns it off.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -58,6 +64,10 @@ class primary_guide {
     int cell;       // histogram cell of the warped point
   };
   warped warp(size_t pixel, double a, double b) const;
+  // The cell of a point drawn uniformly (by another technique), to record it.
+  int cell_of(double a, double b) const {
+    return std::min(g_ - 1, int(b * g_)) * g_ + std::min(g_ - 1, int(a * g_));
+  }
   // A sample's value (f / p) in its cell; every sample must be recorded. Distinct pixels may
   // be recorded from different threads at once.
   void record(size_t pixel, int cell, double value);

@@ -64,6 +64,7 @@ struct slot_record {
   eye_record eye;
   double x = 0.0, y = 0.0;  // detector visible points: local position (mm)
   double extra = 0.0;       // auto cameras: sum of the pass's further path-traced samples
+  int guide_cell = 0;       // auto cameras: the merging sample's cell of the lens guide
 };
 
 class merging_integrator final : public integrator {
@@ -273,7 +274,7 @@ class merging_integrator final : public integrator {
       const uint64_t path_seed = guide_epoch_ > 0 ? hash_combine(seed, 0x6e70c400ull + guide_epoch_) : seed;
       const uint64_t path_index = index - uint64_t(epoch_index_[size_t(r)]);
       eye_index_[size_t(r)] += double(eye_samples_);
-      if (guide_.active()) guide_samples_ += double(eye_samples_ - 1);
+      if (guide_.active()) guide_samples_ += double(eye_samples_);
       // Pass weights: camera pixels by their eye samples; detector cells by the photons when
       // their histogram carries most of the weight.
       stats_.set_pass_weight(1, double(eye_samples_));
@@ -285,6 +286,9 @@ class merging_integrator final : public integrator {
           for (size_t k = range.begin(); k != range.end(); ++k) {
             rec[k] = eye_slot(k, seed, index, eye_);
             slot_segments[k] += rec[k].eye.segments;
+            // The merging sample's uniform lens point tells the guide what an eye path found.
+            if (k >= detector_slots_ && guide_.active() && rec[k].guide_cell >= 0)
+              guide_.record(k - detector_slots_, rec[k].guide_cell, rec[k].eye.direct + rec[k].eye.suffix_u);
             // auto: path-traced samples of the pixel besides its merging sample.
             if (k >= detector_slots_ && eye_samples_ > 1) {
               const size_t q = layout_.detector_points() + (k - detector_slots_);
@@ -443,6 +447,7 @@ class merging_integrator final : public integrator {
     sample_stream u(seed, q, index);
     const auto [jx, jy, lu, lv] = u.get4d();
     const bool meter = cam.kind == camera_kind::meter;
+    sr.guide_cell = cam.aperture_radius_mm > 0.0 ? guide_.cell_of(lu, lv) : -1;
     const double x = meter ? jx : ref.local % cam.width + jx;
     const double y = meter ? jy : ref.local / cam.width + jy;
     sr.eye = trace_camera_sample(s_, eye, ref.index, camera_media_[ref.index], x, y, lu, lv,

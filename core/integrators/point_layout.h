@@ -36,11 +36,16 @@ class point_layout {
   }
 
   size_t points() const { return points_; }
-  // The camera pixels (after the detector cells) as images, for core/primary_guide.h.
+  // The camera pixels (after the detector cells) as images, for core/primary_guide.h; none
+  // when no camera has a lens (only lens samples are guided).
   std::vector<primary_guide::image> camera_images() const {
     std::vector<primary_guide::image> out;
-    for (const auto& c : s_.cameras()) out.push_back({c.width, c.height});
-    return out;
+    bool lens = false;
+    for (const auto& c : s_.cameras()) {
+      out.push_back({c.width, c.height});
+      lens = lens || c.aperture_radius_mm > 0.0;
+    }
+    return lens ? out : std::vector<primary_guide::image>{};
   }
   size_t detector_points() const { return detector_points_; }
   size_t detector_offset(size_t d) const { return offsets_[d]; }

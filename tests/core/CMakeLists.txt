@@ -15,6 +15,7 @@ add_executable(core_tests
   error_honesty_test.cpp
   auto_method_test.cpp
   camera_test.cpp
+  lens_guiding_test.cpp
   replicate_stats_test.cpp
   kernel_estimate_test.cpp
   run_control_test.cpp
