@@ -40,7 +40,7 @@ inline constexpr uint64_t primary_guide_first = 32;
 class primary_guide {
  public:
   static constexpr double a_min = 0.2;    // smallest uniform share of a density
-  static constexpr double hits_half = 16; // k: hits at which a pixel's density is half guided
+  static constexpr double hits_half = 128;  // k: pooled hits at which a density is half guided
   static constexpr double max_hit_share = 0.25;  // guided only below this share of hits
 
   struct image {

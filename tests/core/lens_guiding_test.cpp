@@ -210,7 +210,7 @@ struct lens_scene {
 
 solver_settings lens_settings(solver_method m, bool guiding, uint64_t seed) {
   solver_settings st = test::solver(m, 32, 0);  // auto: photons adapted by the program
-  st.samples_per_pass = 8;  // path: 256 samples per pixel
+  st.samples_per_pass = 32;  // path: 1024 samples per pixel
   st.guiding = guiding;
   st.seed = seed;
   return st;
@@ -252,7 +252,7 @@ TEST(lens_guiding, guided_images_are_unbiased_and_less_noisy) {
       // Student t, 15 dof, two-sided 1e-4 (about 5.2).
       EXPECT_LT(std::abs(z), test::t_bound(1, runs)) << what << (guided ? " guided" : " uniform");
     }
-    // The guide must earn its place: measured about 0.45 (path) and 0.5 (auto).
+    // The guide must earn its place: measured 0.57 (path, 1024 samples) and 0.53 (auto).
     EXPECT_LT(pixel_var[1], 0.7 * pixel_var[0]) << what << ": guiding does not reduce the noise";
   }
 }
