@@ -182,12 +182,18 @@ def cmd_blocks(a):
                     "mse": mse, "rmse": math.sqrt(mse) if mse > 0 else 0.0,
                     "rel_rmse": (math.sqrt(mse) / ref_mean) if mse > 0 and ref_mean else None})
     base = res[0]["mse"] if res else None
+    base_t = res[0]["seconds"] if res else None
     rows = []
     for r in res:
         r["mse_ratio"] = r["mse"] / base if base and base > 0 else None
+        # MSE x time against the first run's: the ratio at equal time when MSE falls like 1/t.
+        r["mse_x_time_ratio"] = (r["mse"] * r["seconds"] / (base * base_t)
+                                 if base and base > 0 and r["seconds"] and base_t else None)
         rows.append([r["name"], fmt(r["seconds"], ".3f"), fmt(r["mean_block"], ".5g"), fmt(r["mse_raw"], ".4g"),
-                     fmt(r["mse"], ".4g"), fmt(r["rmse"], ".4g"), fmt(r["rel_rmse"], ".3e"), fmt(r["mse_ratio"], ".3f")])
-    table(rows, ["run", "seconds", "mean block", "MSE raw", "MSE-ref", "RMSE", "rel RMSE", "MSE/MSE[0]"])
+                     fmt(r["mse"], ".4g"), fmt(r["rmse"], ".4g"), fmt(r["rel_rmse"], ".3e"), fmt(r["mse_ratio"], ".3f"),
+                     fmt(r["mse_x_time_ratio"], ".3f")])
+    table(rows, ["run", "seconds", "mean block", "MSE raw", "MSE-ref", "RMSE", "rel RMSE", "MSE/MSE[0]",
+                 "MSE*s/[0]"])
     if ref_var is not None and res and min(r["mse_raw"] for r in res) < 3 * ref_var:
         print("warning: the reference's own noise is not small against the runs' errors; use a longer reference")
     if a.json:
