@@ -1,6 +1,9 @@
 #include "core/primary_guide.h"
 
+#include "core/rng.h"
+
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace lg {
@@ -84,6 +87,18 @@ void primary_guide::rebuild() {
       for (int x = 0; x < images_[i].width; ++x) rebuild_pixel(i, x, y, h);
 }
 
+bool primary_guide::rebuild_if_due(double samples_per_pixel) {
+  if (g_ == 0 || samples_per_pixel < next_) return false;
+  rebuild();
+  next_ = 2.0 * samples_per_pixel;
+  ++epoch_;
+  return true;
+}
+
+uint64_t primary_guide::epoch_seed(uint64_t seed) const {
+  return epoch_ > 0 ? hash_combine(seed, 0x6e70c400ull + epoch_) : seed;
+}
+
 void primary_guide::rebuild_pixel(size_t i, int px, int py, std::vector<double>& h) {
   const int g = g_;
   const size_t n = size_t(g) * size_t(g);
@@ -141,6 +156,8 @@ std::vector<double> primary_guide::state() const {
   std::vector<double> out;
   out.reserve(1 + sum_.size() + 4 * pixels_ + cell_p_.size() + row_p_.size());
   out.push_back(double(g_));
+  out.push_back(next_);
+  out.push_back(double(epoch_));
   out.insert(out.end(), sum_.begin(), sum_.end());
   for (size_t k = 0; k < pixels_; ++k) out.push_back(double(hits_[k]));
   for (size_t k = 0; k < pixels_; ++k) out.push_back(double(samples_[k]));
@@ -152,10 +169,14 @@ std::vector<double> primary_guide::state() const {
 
 void primary_guide::restore(const std::vector<double>& st) {
   const size_t n = size_t(g_) * size_t(g_);
-  const size_t expect = 1 + pixels_ * n * 2 + pixels_ * 3 + pixels_ * size_t(g_);
-  if (st.empty() || st[0] != double(g_) || st.size() != (g_ == 0 ? 1 : expect))
+  const size_t expect = 3 + pixels_ * n * 2 + pixels_ * 3 + pixels_ * size_t(g_);
+  if (st.size() < 3 || st[0] != double(g_) || st.size() != (g_ == 0 ? 3 : expect))
     throw std::invalid_argument("the lens guide does not fit this scene");
-  size_t i = 1;
+  if (!(st[1] >= 0.0 && st[1] < 1e19) || !(st[2] >= 0.0 && st[2] < 1e6) || st[2] != std::floor(st[2]))
+    throw std::invalid_argument("the lens guide holds an impossible schedule");
+  next_ = st[1];
+  epoch_ = uint64_t(st[2]);
+  size_t i = 3;
   for (double& v : sum_) {
     v = st[i++];
     if (!(v >= 0.0 && v < 1e300)) throw std::invalid_argument("the lens guide holds an impossible sum");

@@ -73,6 +73,15 @@ class primary_guide {
   void record(size_t pixel, int cell, double value);
   // New densities from everything recorded so far.
   void rebuild();
+  // The integrators' schedule, called at the start of every round (so that all replicates of
+  // a round draw from one density) with the samples per pixel so far: rebuilds from
+  // primary_guide_first on, each time that count has doubled. True when it rebuilt: a new
+  // epoch, whose guided samples must come from epoch_seed.
+  bool rebuild_if_due(double samples_per_pixel);
+  // The seed of guided pixels' samples in the current epoch: a new scramble for each density,
+  // since a stratified sample avoids where the earlier ones fell, and drawn from a density
+  // learnt from them it would be biased (+1 % on the rod in a first version).
+  uint64_t epoch_seed(uint64_t seed) const;
 
   std::vector<double> state() const;
   // Throws std::invalid_argument when the state does not fit this guide.
@@ -83,6 +92,8 @@ class primary_guide {
 
   int g_ = 0;
   size_t pixels_ = 0;
+  double next_ = double(primary_guide_first);  // samples per pixel at the next rebuild
+  uint64_t epoch_ = 0;                         // rebuilds so far
   std::vector<image> images_;
   std::vector<size_t> image_offset_;
   std::vector<double> sum_;      // per pixel, G^2 cells: sum of recorded values

@@ -215,10 +215,8 @@ class merging_integrator final : public integrator {
     for (double x : eye_index_)  // sample indices, turned into integers
       if (!(x >= 0.0 && x < 9e15)) throw checkpoint_error("checkpoint holds an impossible sample index");
     guide_samples_ = r.f64();
-    guide_next_ = r.f64();
-    guide_epoch_ = r.u64();
     epoch_index_ = r.f64s();
-    if (epoch_index_.size() != eye_index_.size() || !(guide_samples_ >= 0.0 && guide_next_ >= 0.0))
+    if (epoch_index_.size() != eye_index_.size() || !(guide_samples_ >= 0.0 && guide_samples_ < 9e15))
       throw checkpoint_error("checkpoint does not fit this solver");
     for (size_t i = 0; i < epoch_index_.size(); ++i)
       if (!(epoch_index_[i] >= 0.0 && epoch_index_[i] <= eye_index_[i]))
@@ -265,13 +263,8 @@ class merging_integrator final : public integrator {
       const uint64_t seed = hash_combine(st_.seed, uint64_t(r));
       // Replicate r's stratified sequences continue where its last pass stopped.
       const uint64_t index = uint64_t(eye_index_[size_t(r)]);
-      if (r == 0 && guide_.active() && guide_samples_ >= guide_next_) {
-        guide_.rebuild();
-        guide_next_ = 2.0 * guide_samples_;
-        ++guide_epoch_;
-        epoch_index_ = eye_index_;
-      }
-      const uint64_t path_seed = guide_epoch_ > 0 ? hash_combine(seed, 0x6e70c400ull + guide_epoch_) : seed;
+      if (r == 0 && guide_.rebuild_if_due(guide_samples_)) epoch_index_ = eye_index_;
+      const uint64_t path_seed = guide_.epoch_seed(seed);
       const uint64_t path_index = index - uint64_t(epoch_index_[size_t(r)]);
       eye_index_[size_t(r)] += double(eye_samples_);
       if (guide_.active()) guide_samples_ += double(eye_samples_);
@@ -889,8 +882,6 @@ class merging_integrator final : public integrator {
     w.f64(last_target_);
     w.f64s(eye_index_);
     w.f64(guide_samples_);
-    w.f64(guide_next_);
-    w.u64(guide_epoch_);
     w.f64s(epoch_index_);
     w.f64s(guide_.state());
     trace_result t = photons_so_far(local);
@@ -912,13 +903,10 @@ class merging_integrator final : public integrator {
   int eye_samples_ = 1;            // auto: eye samples per camera pixel and pass
   double last_target_ = 0.0;       // auto: the last round's share of merging work
   std::vector<double> eye_index_;  // per replicate: eye samples of its sequences used so far
-  // auto: lens densities of the path samples (core/primary_guide.h), rebuilt at the start of a
-  // round once their count per pixel has doubled; each rebuild starts an epoch whose guided
-  // path samples come from a new scramble, indexed from the replicate's index at its start
-  // (see path.cpp).
+  // auto: lens densities of the camera samples (core/primary_guide.h); guided path samples come
+  // from the epoch's scramble, indexed from the replicates' index at its start (see path.cpp).
   primary_guide guide_;
-  double guide_samples_ = 0.0, guide_next_ = double(primary_guide_first);
-  uint64_t guide_epoch_ = 0;
+  double guide_samples_ = 0.0;       // camera samples per pixel so far
   std::vector<double> epoch_index_;
   std::vector<double> light_;       // auto, per pixel this round: light, and what only photons find
   replicate_stats split_;           // auto, per pixel: the merging sample (less `only`), path samples

@@ -38,8 +38,6 @@ class path_integrator final : public integrator {
       throw checkpoint_error(std::string("checkpoint does not fit: ") + e.what());
     }
     segments_ = r.u64s();
-    guide_next_ = r.u64();
-    guide_epoch_ = r.u64();
     epoch_base_ = r.u64();
     try {
       guide_.restore(r.f64s());
@@ -60,19 +58,11 @@ class path_integrator final : public integrator {
       const int r = p % R;
       const uint64_t seed = hash_combine(st_.seed, uint64_t(r));
       const uint64_t base = uint64_t(p / R) * uint64_t(st_.samples_per_pass);
-      // New lens densities at the start of a round once the samples per pixel have doubled,
-      // so every replicate of a round draws from the same one. A guided pixel's samples come
-      // from a new scramble for each density: a stratified sample is placed where the earlier
-      // ones were not, so drawn from a density learnt from them it would be biased (+1 % on
-      // the rod). Uniform pixels keep their one progressive sequence.
-      const uint64_t done = uint64_t(p) * uint64_t(st_.samples_per_pass);
-      if (r == 0 && guide_.active() && done >= guide_next_) {
-        guide_.rebuild();
-        guide_next_ = 2 * done;
-        ++guide_epoch_;
-        epoch_base_ = base;
-      }
-      const uint64_t guided_seed = guide_epoch_ > 0 ? hash_combine(seed, 0x6e70c400ull + guide_epoch_) : seed;
+      // New lens densities (core/primary_guide.h); a guided pixel's samples come from the
+      // epoch's scramble, indexed from the epoch's start. Uniform pixels keep their one
+      // progressive sequence.
+      if (r == 0 && guide_.rebuild_if_due(double(p) * double(st_.samples_per_pass))) epoch_base_ = base;
+      const uint64_t guided_seed = guide_.epoch_seed(seed);
       const size_t cameras_from = layout_.detector_points();
       arena.execute([&] {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, layout_.points(), 64), [&](const auto& range) {
@@ -102,8 +92,6 @@ class path_integrator final : public integrator {
       w.u64(uint64_t(passes_done));
       w.f64s(stats_.state());
       w.u64s(segments_);
-      w.u64(guide_next_);
-      w.u64(guide_epoch_);
       w.u64(epoch_base_);
       w.f64s(guide_.state());
       return w.bytes();
@@ -133,8 +121,7 @@ class path_integrator final : public integrator {
   replicate_stats stats_;
   std::vector<uint64_t> segments_;
   primary_guide guide_;
-  uint64_t guide_next_ = primary_guide_first;  // samples per pixel at the next rebuild
-  uint64_t guide_epoch_ = 0, epoch_base_ = 0;   // rebuilds so far; replicate index at the last
+  uint64_t epoch_base_ = 0;  // the replicates' sample index at the guide's last rebuild
   int first_pass_ = 0;
 };
 

@@ -168,7 +168,7 @@ TEST(primary_guide, state_round_trips_and_refuses_damage) {
   primary_guide other({{2, 2}});
   EXPECT_THROW(other.restore(g.state()), std::invalid_argument);
   std::vector<double> bad = g.state();
-  bad[1 + 4 * n_cells + 33] = -1.0;  // a negative sum
+  bad[3 + 4 * n_cells + 33] = -1.0;  // a negative sum (after the size, next rebuild and epoch)
   EXPECT_THROW(h.restore(bad), std::invalid_argument);
   bad = g.state();
   bad.back() = 7.0;  // a row probability above one
@@ -177,6 +177,30 @@ TEST(primary_guide, state_round_trips_and_refuses_damage) {
   primary_guide huge({{1024, 1024}});
   EXPECT_FALSE(huge.active());
   EXPECT_EQ(huge.warp(0, 0.4, 0.6).pdf, 1.0);
+}
+
+TEST(primary_guide, rebuilds_when_the_samples_double_with_a_new_scramble_each_time) {
+  primary_guide g({{1, 1}});
+  feed(g, 0, 40, 1.0, 5, 95);
+  const uint64_t seed = 77;
+  EXPECT_EQ(g.epoch_seed(seed), seed) << "before any density, the samples' own sequence";
+  EXPECT_FALSE(g.rebuild_if_due(double(primary_guide_first) - 1.0));
+  EXPECT_FALSE(g.guided(0));
+  EXPECT_TRUE(g.rebuild_if_due(double(primary_guide_first)));
+  EXPECT_TRUE(g.guided(0));
+  const uint64_t first = g.epoch_seed(seed);
+  EXPECT_NE(first, seed);
+  EXPECT_FALSE(g.rebuild_if_due(2.0 * primary_guide_first - 1.0));
+  EXPECT_EQ(g.epoch_seed(seed), first);
+  EXPECT_TRUE(g.rebuild_if_due(2.0 * primary_guide_first));
+  EXPECT_NE(g.epoch_seed(seed), first);
+  EXPECT_NE(g.epoch_seed(seed), seed);
+  // The schedule is part of the state.
+  primary_guide h({{1, 1}});
+  h.restore(g.state());
+  EXPECT_EQ(h.epoch_seed(seed), g.epoch_seed(seed));
+  EXPECT_FALSE(h.rebuild_if_due(4.0 * primary_guide_first - 1.0));
+  EXPECT_TRUE(h.rebuild_if_due(4.0 * primary_guide_first));
 }
 
 // --- Guided camera runs ----------------------------------------------------------------------------
