@@ -1,6 +1,8 @@
 add_library(lightguide_analysis
   axial_emission.cpp
+  color_map.cpp
   compare_report.cpp
+  detector_png.cpp
   detector_stats.cpp
   grid_map.cpp
   html_text.cpp

@@ -6,6 +6,7 @@
 
 #include "analysis/html_text.h"
 #include "analysis/profile.h"
+#include "analysis/report_html.h"
 #include "analysis/svg_chart.h"
 #include "analysis/svg_heatmap.h"
 #include "analysis/uniformity.h"
@@ -30,6 +31,42 @@ nlohmann::json metric(const nlohmann::json& det, int k) {
 }
 std::string metric_name(int k) {
   return k == 0 ? "efficiency" : uniformity_metric_names[k - 1];
+}
+
+// The runs of a one-parameter sweep: every run's parameters set the same single pointer (the
+// base sets none and reads it from its resolved spec), to a number in each run's resolved
+// spec. Points sorted by that number; pointer empty when the runs are no 1-D sweep.
+struct sweep_1d {
+  std::string pointer;
+  std::vector<std::pair<double, size_t>> points;  // parameter value, index into runs
+};
+sweep_1d find_sweep(const std::vector<compare_entry>& runs) {
+  sweep_1d s;
+  for (const compare_entry& r : runs) {
+    if (r.parameters.empty()) continue;
+    const size_t eq = r.parameters.find('=');
+    if (r.parameters[0] != '/' || eq == std::string::npos || r.parameters.find("; /") != std::string::npos)
+      return {};  // a spec file, or several parameters
+    const std::string p = r.parameters.substr(0, eq);
+    if (!s.pointer.empty() && p != s.pointer) return {};
+    s.pointer = p;
+  }
+  if (s.pointer.empty()) return {};
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const compare_entry& r = runs[i];
+    if (r.status != "ok" || !r.summary.contains("resolved_spec")) continue;
+    try {
+      const nlohmann::json& v = r.summary["resolved_spec"].at(nlohmann::json::json_pointer(s.pointer));
+      if (!v.is_number()) return {};
+      s.points.push_back({v.get<double>(), i});
+    } catch (const nlohmann::json::exception&) {
+      return {};  // the resolved spec names it otherwise: no axis to draw on
+    }
+  }
+  if (s.points.size() < 2) return {};
+  std::stable_sort(s.points.begin(), s.points.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  return s;
 }
 
 }  // namespace
@@ -60,11 +97,12 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
   }
   h << "</table>\n";
 
+  const sweep_1d sweep = find_sweep(runs);
   for (const std::string& id : detector_ids) {
     h << "<h2>Detector " << html_escape(id) << "</h2>\n";
     // Ranked metric table.
     h << "<table><tr><th>rank</th><th>variant</th>";
-    for (int k = 0; k <= uniformity_metric_count; ++k) h << "<th>" << metric_name(k) << "</th>";
+    for (int k = 0; k <= uniformity_metric_count; ++k) h << "<th>" << html_breakable(metric_name(k)) << "</th>";
     h << "<th>pass</th></tr>\n";
     for (size_t rank = 0; rank < order.size(); ++rank) {
       const compare_entry& r = runs[order[rank]];
@@ -91,8 +129,30 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
     }
     h << "</table>\n";
 
+    // A 1-D sweep: each metric against the swept parameter, in parameter order.
+    if (!sweep.pointer.empty()) {
+      h << "<p>Sweep of " << html_escape(sweep.pointer) << ": each metric against its value, "
+        << "error bars \u00b11 standard error.</p>\n<div class=\"row\">\n";
+      for (int k = 0; k <= uniformity_metric_count; ++k) {
+        chart_series s{metric_name(k), {}, {}, {}, true};
+        for (const auto& [x, i] : sweep.points) {
+          const auto& dets = runs[i].summary["detectors"];
+          if (!dets.contains(id)) continue;
+          const nlohmann::json m = metric(dets[id], k);
+          s.x.push_back(x);
+          s.y.push_back(number(m["value"]));
+          s.error.push_back(number(m["stderr"]));
+        }
+        const bool lower = k > 0 && uniformity_lower_is_better(k - 1);
+        svg_line_chart(h, id + ": " + metric_name(k) + " vs " + sweep.pointer +
+                              (lower ? " (lower is better)" : " (higher is better)"),
+                       sweep.pointer, metric_name(k), {s}, false);
+      }
+      h << "</div>\n";
+    }
+
     // A bar chart per metric across the variants.
-    h << "<div>\n";
+    h << "<div class=\"row\">\n";
     for (int k = 0; k <= uniformity_metric_count; ++k) {
       std::vector<chart_bar> bars;
       for (size_t i : order) {
@@ -117,9 +177,28 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
     for (size_t i : order)
       if (runs[i].maps.count(id)) {
         const grid_map& m = runs[i].maps.at(id);
-        // Small enough that about five maps fit a 1200 px wide window.
-        svg_heatmap(h, runs[i].name, "lux", m.top_down_values(), m.nx, m.ny, hi,
-                    std::clamp(1000.0 / double(order.size()) - 110.0, 120.0, 320.0));
+        const auto& det = runs[i].summary["detectors"][id];
+        // The size from summary.json; else the cell centres' span plus half a cell each side.
+        const auto span = [](const std::vector<double>& c) {
+          return c.size() > 1 ? (c.back() - c.front()) * double(c.size()) / double(c.size() - 1) : 1.0;
+        };
+        const bool sized = det.contains("size_mm") && det["size_mm"].is_array() && det["size_mm"].size() == 2;
+        const double w = sized ? number(det["size_mm"][0]) : span(m.x);
+        const double hgt = sized ? number(det["size_mm"][1]) : span(m.y);
+        if (m.nx == 1 || m.ny == 1) {  // a strip: its profile, never a one-cell-wide map
+          const auto p = grid_profiles(m);
+          const axis_profile& a = m.nx == 1 ? p[1] : p[0];
+          svg_line_chart(h, runs[i].name + " (along " + a.axis + ", lux)", a.axis + " (mm)",
+                         "illuminance (lux)", {profile_series(runs[i].name, a.position, a.mean)});
+          continue;
+        }
+        heatmap_input in = detector_heatmap(m, w, hgt, runs[i].name,
+                                            "Top = +y edge; x = up \u00d7 normal, y = up (detector frame).");
+        in.scale_max = hi;
+        in.long_side_px = 260;  // the row wraps, so a few maps a line at a readable size
+        if (runs[i].summary.contains("resolved_spec"))
+          in.outlines = roi_outlines(detector_spec_entry(runs[i].summary["resolved_spec"], id));
+        svg_heatmap(h, in);
       }
     h << "</div>\n";
 
@@ -130,15 +209,17 @@ std::string compare_report_html(const std::string& title, const std::vector<comp
       if (runs[i].maps.count(id)) {
         const auto p = grid_profiles(runs[i].maps.at(id));
         for (int a = 0; a < 2; ++a) {
+          if (p[a].position.size() < 2) continue;  // across a strip: one point, no profile
           along[a].push_back(profile_series(runs[i].name, p[a].position, p[a].mean));
           axis[a] = p[a].axis;
           across[a] = p[a].across;
         }
       }
-    if (!along[0].empty()) {
-      h << "<div>\n";
+    if (!along[0].empty() || !along[1].empty()) {
+      h << "<div class=\"row\">\n";
       for (int a = 0; a < 2; ++a)
-        svg_line_chart(
+        if (!along[a].empty())
+          svg_line_chart(
             h, id + " along " + axis[a] + " (mean over " + across[a] + ", bands +-1 stderr)",
             axis[a] + " (mm)", "illuminance (lux)", along[a]);
       h << "</div>\n";

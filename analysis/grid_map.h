@@ -24,9 +24,10 @@ struct grid_map {
 // Any detector shape: cells in its local frame (a cylinder unrolled: x axial, y arc length).
 grid_map detector_map(const irradiance_detector& d, std::vector<estimate> cells);
 
-// Parses a detector CSV as run writes it (`#` lines, a header, then rows of
+// Parses a detector CSV as run writes it (a header, then rows of
 // coord1,coord2,value,stderr with coord1 varying fastest) into an nx x ny map; axis names come
-// from the header. Throws std::runtime_error naming the file on a malformed table.
+// from the header (`#` lines, as older runs wrote, are skipped). Throws std::runtime_error
+// naming the file on a malformed table.
 grid_map read_grid_csv(const std::string& path, int nx, int ny);
 
 }  // namespace lg

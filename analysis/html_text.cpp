@@ -29,14 +29,26 @@ std::string html_number(double v, const char* format) {
   return b;
 }
 
+std::string html_breakable(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    o += html_escape(std::string(1, c));
+    if (c == '_' || c == '/') o += "<wbr>";
+  }
+  return o;
+}
+
 std::string html_page_head(const std::string& title) {
   return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" +
          html_escape(title) +
          "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:90em}"
-         "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px "
-         "8px;text-align:right;white-space:nowrap}"
+         // Tables wrap long cells (names, parameters) instead of running off the page.
+         "table{border-collapse:collapse;max-width:100%}td,th{border:1px solid #bbb;padding:2px "
+         "8px;text-align:right;white-space:normal;overflow-wrap:anywhere}th{overflow-wrap:normal}"
          "th:first-child,td:first-child{text-align:left}figure{display:inline-block;margin:1em;"
-         "vertical-align:top}.row{display:flex;flex-wrap:nowrap;overflow-x:auto}"
+         "vertical-align:top}figcaption{overflow-wrap:anywhere}.row{display:flex;flex-wrap:wrap;"
+         "align-items:flex-start}.orientation{font-size:12px;color:#444;margin:4px 0 0 0}"
+         ".na{color:#555;font-style:italic}"
          "pre{background:#f4f4f4;padding:1em;max-height:30em;overflow:auto}.fail{color:#b00}"
          "</style></head><body>\n";
 }

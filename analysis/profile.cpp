@@ -50,23 +50,30 @@ std::string csv_number(double v) {
   return s.str();
 }
 
-std::string profile_csv(const std::array<axis_profile, 2>& p,
-                        const std::vector<std::string>& header_lines) {
+std::string profile_csv(const std::array<axis_profile, 2>& p) {
   std::ostringstream csv;
   csv.precision(8);
-  for (const std::string& h : header_lines) csv << "# " << h << '\n';
-  csv << "# axis: the axis the profile runs along; position_mm: cell centre on it (mm)\n"
-         "# illuminance_lux: mean over the other axis (lm/m^2), stderr_lux: its standard error "
-         "(cells taken as independent)\n"
-         "# centre_lux, centre_stderr_lux: the centre line (middle cells of the other axis; the "
-         "mean of the two middle ones on an even count)\n"
-         "axis,position_mm,illuminance_lux,stderr_lux,centre_lux,centre_stderr_lux\n";
+  csv << "axis,position_mm,illuminance_lux,stderr_lux,centre_lux,centre_stderr_lux\n";
   for (const axis_profile& a : p)
     for (size_t i = 0; i < a.position.size(); ++i)
       csv << a.axis << ',' << a.position[i] << ',' << csv_number(a.mean[i].value) << ','
           << csv_number(a.mean[i].stderr_) << ',' << csv_number(a.centre[i].value) << ','
           << csv_number(a.centre[i].stderr_) << '\n';
   return csv.str();
+}
+
+nlohmann::json profile_csv_columns() {
+  const auto col = [](const char* name, const nlohmann::json& unit, const char* meaning) {
+    return nlohmann::json{{"name", name}, {"unit", unit}, {"meaning", meaning}};
+  };
+  return {col("axis", nullptr, "the map axis the profile runs along (x or y)"),
+          col("position_mm", "mm", "cell centre on that axis"),
+          col("illuminance_lux", "lx", "mean over the other axis"),
+          col("stderr_lux", "lx", "its standard error, the cells taken as independent"),
+          col("centre_lux", "lx",
+              "the centre line: the middle cells of the other axis (the mean of the two middle "
+              "ones on an even count)"),
+          col("centre_stderr_lux", "lx", "the centre line's standard error")};
 }
 
 chart_series profile_series(const std::string& name, const std::vector<double>& position,

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -33,10 +34,11 @@ std::array<axis_profile, 2> grid_profiles(const grid_map& m);
 // error of a run stopped after one pass), never nan or inf.
 std::string csv_number(double v);
 
-// The CSV: `#` lines (header_lines first, each without '#', then units), then
-// axis,position_mm,illuminance_lux,stderr_lux,centre_lux,centre_stderr_lux.
-std::string profile_csv(const std::array<axis_profile, 2>& p,
-                        const std::vector<std::string>& header_lines);
+// The CSV, its header row first: axis,position_mm,illuminance_lux,stderr_lux,centre_lux,
+// centre_stderr_lux (units and meanings in profile_csv_columns(), for its sidecar).
+std::string profile_csv(const std::array<axis_profile, 2>& p);
+// The columns of profile_csv: name, unit and meaning of each, in order.
+nlohmann::json profile_csv_columns();
 
 // A profile column as a chart line with its standard-error band.
 chart_series profile_series(const std::string& name, const std::vector<double>& position,

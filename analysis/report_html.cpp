@@ -1,15 +1,93 @@
 #include "analysis/report_html.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
-#include "analysis/grid_map.h"
+#include "analysis/detector_png.h"
 #include "analysis/html_text.h"
 #include "analysis/profile.h"
 #include "analysis/svg_chart.h"
-#include "analysis/svg_heatmap.h"
 
 namespace lg {
+namespace {
+
+std::string vector_text(const vec3& v) {
+  char b[96];
+  std::snprintf(b, sizeof b, "(%.3g, %.3g, %.3g)", std::abs(v.x()) < 1e-12 ? 0.0 : v.x(),
+                std::abs(v.y()) < 1e-12 ? 0.0 : v.y(), std::abs(v.z()) < 1e-12 ? 0.0 : v.z());
+  return b;
+}
+
+std::string orientation_note(const irradiance_detector& d) {
+  if (d.shape == detector_shape::cylinder)
+    return "Unrolled cylinder seen from inside: x runs along the axis " + vector_text(d.normal.normalized()) +
+           " from its middle; y is the arc length from azimuth 0 (towards " + vector_text(d.up_axis()) +
+           ") turning towards " + vector_text(d.side_axis()) + "; top = +y.";
+  return "Seen from the front (the side the normal " + vector_text(d.normal.normalized()) +
+         " points to): x runs right along " + vector_text(d.right_axis()) + " (up \u00d7 normal), y up along " +
+         vector_text(d.up_axis()) + " (model coordinates); top = +y edge.";
+}
+
+// Fixed decimals that show the largest value to 5 significant digits (at least one decimal) (one format per column).
+std::string fixed_format(double largest) {
+  const int d = largest > 0 ? std::clamp(4 - int(std::floor(std::log10(largest))), 1, 9) : 3;
+  return "%." + std::to_string(d) + "f";
+}
+
+void not_applicable(std::ostream& h, const std::string& why) {
+  h << "<p class=\"na\">Not applicable: " << html_escape(why) << "</p>\n";
+}
+
+// A 1 x N or N x 1 detector: its one non-trivial profile.
+void strip_profile(std::ostream& h, const irradiance_detector& d, const grid_map& m) {
+  const auto p = grid_profiles(m);
+  const axis_profile& a = d.nx == 1 ? p[1] : p[0];
+  svg_line_chart(h, d.id + " (illuminance along " + a.axis + ", lux; " + std::to_string(d.nx) + " x " +
+                        std::to_string(d.ny) + " cells, so drawn as a profile; band \u00b11 stderr)",
+                 a.axis + " (mm)", "illuminance (lux)", {profile_series("cells", a.position, a.mean)});
+}
+
+}  // namespace
+
+std::vector<heatmap_outline> roi_outlines(const nlohmann::json& entry) {
+  if (!entry.is_object() || !entry.contains("uniformity_roi_mm")) return {};
+  const nlohmann::json& r = entry["uniformity_roi_mm"];
+  const auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
+  if (r.is_array() && r.size() == 4 && r[0].is_number())
+    return {rectangle_outline("ROI", num(r[0]), num(r[1]), num(r[2]), num(r[3]))};
+  if (r.is_object() && r.contains("circle")) {
+    const auto& c = r["circle"];
+    if (c.contains("center") && c["center"].is_array() && c["center"].size() == 2 && c.contains("radius"))
+      return {circle_outline("ROI", num(c["center"][0]), num(c["center"][1]), num(c["radius"]))};
+  }
+  if (r.is_object() && r.contains("polygon") && r["polygon"].is_array()) {
+    heatmap_outline o{"ROI", {}};
+    for (const auto& p : r["polygon"])
+      if (p.is_array() && p.size() == 2) o.points.push_back({num(p[0]), num(p[1])});
+    if (o.points.size() >= 3) return {o};
+  }
+  return {};
+}
+
+heatmap_input detector_heatmap(const grid_map& m, double width_mm, double height_mm,
+                               const std::string& title, const std::string& orientation) {
+  heatmap_input in;
+  in.title = title;
+  in.unit = "lux";
+  in.values = m.top_down_values();
+  in.nx = m.nx;
+  in.ny = m.ny;
+  in.x_min = -0.5 * width_mm;
+  in.x_max = 0.5 * width_mm;
+  in.y_min = -0.5 * height_mm;
+  in.y_max = 0.5 * height_mm;
+  in.x_name = m.x_name;
+  in.y_name = m.y_name;
+  in.orientation = orientation;
+  return in;
+}
 
 std::string report_html(const run_record& r, const run_report& rep) {
   std::ostringstream h;
@@ -21,26 +99,49 @@ std::string report_html(const run_record& r, const run_report& rep) {
     << (r.out.complete ? "" : " &middot; <b class=\"fail\">INCOMPLETE</b>") << "</p>\n";
   const std::string conf = html_number(100.0 * r.confidence) + " %";
 
-  // Ledger: table and bar chart of each channel's share.
+  // Ledger: channels in a fixed order, detected first, emitted last as the total.
+  h << "<h2 id=\"ledger\">Energy ledger</h2>\n";
   const auto& L = S["ledger"];
-  if (!L.is_null()) {
-    h << "<h2>Energy ledger</h2>\n<table><tr><th>channel</th><th>share of emitted</th><th>stderr</th></tr>\n";
+  if (L.is_null() || !L.contains("fractions")) {
+    not_applicable(h, S.contains("ledger_reason") ? S["ledger_reason"].get<std::string>()
+                                                  : "the run traced no photons");
+  } else {
+    struct channel {
+      std::string name;
+      double lm;
+    };
+    std::vector<channel> rows = {{"detected", L["detected_lm"].get<double>()}};
+    for (const auto& [k, v] : L["absorbed_by"].items()) rows.push_back({k, v.get<double>()});
+    for (const char* k : {"escaped", "returned", "terminated"})
+      rows.push_back({k, L[std::string(k) + "_lm"].get<double>()});
+    const double emitted = L["emitted_lm"].get<double>();
+    const std::string lm_format = fixed_format(emitted);
     const auto& fr = L["fractions"];
-    for (const auto& [k, v] : fr.items())
-      h << "<tr><td>" << html_escape(k) << "</td><td>" << html_number(v["fraction"].get<double>()) << "</td><td>"
-        << html_number(v["stderr"].get<double>()) << "</td></tr>\n";
-    h << "</table>\n";
+    h << "<table class=\"ledger\"><tr><th>channel</th><th>flux (lm)</th><th>share of emitted (%)</th>"
+         "<th>standard error (%)</th></tr>\n";
     std::vector<chart_bar> bars;
-    for (const auto& [k, v] : fr.items())
-      bars.push_back({k, v["fraction"].get<double>(), v["stderr"].get<double>()});
-    svg_bar_chart(h, "share of the emitted flux (bars: +-1 standard error)", bars, true, 1.0);
+    for (const channel& c : rows) {
+      const bool has = fr.contains(c.name);
+      const double share = has ? fr[c.name]["fraction"].get<double>() : (emitted > 0 ? c.lm / emitted : NAN);
+      const double se = has ? fr[c.name]["stderr"].get<double>() : NAN;
+      h << "<tr><td>" << html_escape(c.name) << "</td><td>" << html_number(c.lm, lm_format.c_str())
+        << "</td><td>" << html_number(100 * share, "%.3f") << "</td><td>" << html_number(100 * se, "%.3f")
+        << "</td></tr>\n";
+      bars.push_back({c.name, share, std::isfinite(se) ? se : 0.0});
+    }
+    h << "<tr><th>emitted</th><th>" << html_number(emitted, lm_format.c_str())
+      << "</th><th>100.000</th><th></th></tr>\n</table>\n";
+    svg_bar_chart(h, "share of the emitted flux (bars: \u00b11 standard error)", bars, true, 1.0);
   }
 
-  // Detectors: metrics and heatmaps.
-  if (!rep.detectors.empty()) {
-    h << "<h2>Detectors</h2>\n<table><tr><th>detector</th><th>flux lm</th><th>efficiency</th>"
+  // Detectors: metrics and maps.
+  h << "<h2 id=\"detectors\">Detectors</h2>\n";
+  if (rep.detectors.empty()) {
+    not_applicable(h, "this spec has no irradiance detectors.");
+  } else {
+    h << "<table><tr><th>detector</th><th>flux lm</th><th>efficiency</th>"
       << "<th>efficiency error bound (" << conf << ")</th>";
-    for (const char* m : uniformity_metric_names) h << "<th>" << m << "</th>";
+    for (const char* m : uniformity_metric_names) h << "<th>" << html_breakable(m) << "</th>";
     h << "<th>pass</th></tr>\n";
     for (const auto& d : rep.detectors) {
       const auto& u = S["detectors"][d.id]["uniformity"];
@@ -60,7 +161,9 @@ std::string report_html(const run_record& r, const run_report& rep) {
       h << "<td>" << (u.contains("pass") ? (u["pass"].get<bool>() ? "yes" : "<b class=\"fail\">no</b>") : "")
         << "</td></tr>\n";
     }
-    h << "</table>\n<p>Standard errors: " << html_escape(rep.uniformity.empty() ? "" : rep.uniformity[0].uncertainty)
+    h << "</table>\n<p class=\"metrics-key\">min_over_max: min / max of the ROI cells; min_over_mean: "
+         "min / mean; cv: standard deviation / mean (lower is better); nine_point and thirteen_point: "
+         "min / max over 9 or 13 sample points of the ROI.</p>\n<p>Standard errors: " << html_escape(rep.uniformity.empty() ? "" : rep.uniformity[0].uncertainty)
       << " (metrics); efficiency from independent batches or passes.</p>\n";
     for (const auto& d : rep.detectors) {
       const auto& u = S["detectors"][d.id]["uniformity"];
@@ -68,35 +171,88 @@ std::string report_html(const run_record& r, const run_report& rep) {
         h << "<p class=\"fail\">" << html_escape(d.id) << ": " << html_escape(u["warning"].get<std::string>())
           << "</p>\n";
     }
+    // One page scale: a map's size follows its detector's, between a readable min and a max.
+    double page_long = 0.0;
+    for (const irradiance_detector& d : r.detectors) page_long = std::max({page_long, d.width, d.height});
+    h << "<div class=\"row\">\n";
     for (size_t i = 0; i < rep.detectors.size(); ++i) {
       const irradiance_detector& d = r.detectors[i];
       const grid_map m = detector_map(d, rep.detectors[i].cell_lux);
-      svg_heatmap(h, d.id + " (illuminance, lux)", "lux", m.top_down_values(), m.nx, m.ny);
+      if (d.nx == 1 || d.ny == 1) {
+        strip_profile(h, d, m);
+        continue;
+      }
+      heatmap_input in = detector_heatmap(m, d.width, d.height,
+                                          d.id + " (illuminance, lux) \u2013 " + html_number(d.width, "%g") +
+                                              " \u00d7 " + html_number(d.height, "%g") + " mm",
+                                          orientation_note(d));
+      in.long_side_px = heatmap_long_side_px(std::max(d.width, d.height), page_long);
+      in.outlines = roi_outlines(detector_spec_entry(r.resolved_spec, d.id));
+      svg_heatmap(h, in);
     }
-    h << "<h2>Profiles</h2>\n<p>Illuminance along each detector axis: the mean over the other "
-         "axis and the centre line, bands &plusmn;1 standard error (also in ID_profile.csv).</p>\n";
+    h << "</div>\n";
+  }
+
+  h << "<h2 id=\"profiles\">Profiles</h2>\n";
+  bool any_profile = false;
+  for (const irradiance_detector& d : r.detectors) any_profile |= d.nx > 1 && d.ny > 1;
+  if (!any_profile) {
+    not_applicable(h, rep.detectors.empty() ? "this spec has no irradiance detectors."
+                                            : "every detector is a single row or column of cells; its "
+                                              "profile is under Detectors.");
+  } else {
+    h << "<p>Illuminance along each detector axis: the mean over the other axis and the centre line, "
+         "bands &plusmn;1 standard error (also in ID_profile.csv).</p>\n<div class=\"row\">\n";
     for (size_t i = 0; i < rep.detectors.size(); ++i) {
-      const auto p = grid_profiles(detector_map(r.detectors[i], rep.detectors[i].cell_lux));
+      const irradiance_detector& d = r.detectors[i];
+      if (d.nx == 1 || d.ny == 1) continue;
+      const auto p = grid_profiles(detector_map(d, rep.detectors[i].cell_lux));
       for (const axis_profile& a : p)
-        svg_line_chart(h, r.detectors[i].id + " along " + a.axis, a.axis + " (mm)", "illuminance (lux)",
+        svg_line_chart(h, d.id + " along " + a.axis, a.axis + " (mm)", "illuminance (lux)",
                        {profile_series("mean over " + a.across, a.position, a.mean),
                         profile_series("centre line", a.position, a.centre)});
     }
+    h << "</div>\n";
   }
-  if (!rep.cameras.empty()) {
-    h << "<h2>Cameras and meters</h2>\n<table><tr><th>id</th><th>mean cd/m&sup2;</th><th>stderr</th>"
+
+  h << "<h2 id=\"cameras\">Cameras</h2>\n";
+  if (rep.cameras.empty()) {
+    not_applicable(h, "this spec has no luminance cameras or meters" +
+                          std::string(r.cameras.empty() ? "." : " estimated by this method (forward traces photons only)."));
+  } else {
+    h << "<table><tr><th>id</th><th>pixels</th><th>mean cd/m&sup2;</th><th>stderr</th>"
          "<th>estimated bias</th><th>error bound (" << conf << ")</th></tr>\n";
     for (const camera_stats& c : rep.cameras)
-      h << "<tr><td>" << html_escape(c.id) << (c.meter ? " (meter)" : "") << "</td><td>" << html_number(c.mean.value)
-        << "</td><td>" << html_number(c.mean.stderr_) << "</td><td>" << html_number(c.mean.bias) << "</td><td>"
-        << (std::isfinite(c.mean.error) ? html_number(c.mean.error) : "&ndash;") << "</td></tr>\n";
-    h << "</table>\n";
-  }
-  for (const camera_stats& c : rep.cameras) {
-    if (c.meter) continue;
-    std::vector<double> v;
-    for (const auto& p : c.pixels) v.push_back(p.value);
-    svg_heatmap(h, c.id + " (luminance, cd/m\u00b2)", "cd/m\u00b2", v, c.width, c.height);
+      h << "<tr><td>" << html_escape(c.id) << (c.meter ? " (meter)" : "") << "</td><td>"
+        << (c.meter ? std::string("&ndash;") : std::to_string(c.width) + " \u00d7 " + std::to_string(c.height))
+        << "</td><td>" << html_number(c.mean.value) << "</td><td>" << html_number(c.mean.stderr_) << "</td><td>"
+        << html_number(c.mean.bias) << "</td><td>" << (std::isfinite(c.mean.error) ? html_number(c.mean.error) : "&ndash;")
+        << "</td></tr>\n";
+    h << "</table>\n<div class=\"row\">\n";
+    for (const camera_stats& c : rep.cameras) {
+      if (c.meter) continue;
+      heatmap_input in;
+      in.title = c.id + " (luminance, cd/m\u00b2; " + std::to_string(c.width) + " \u00d7 " +
+                 std::to_string(c.height) + " pixels)";
+      in.unit = "cd/m\u00b2";
+      for (const auto& p : c.pixels) in.values.push_back(p.value);
+      in.nx = c.width;
+      in.ny = c.height;
+      in.x_max = c.width;
+      in.y_max = c.height;
+      in.y_up = false;
+      in.x_name = "column";
+      in.y_name = "row";
+      in.axis_unit = "px";
+      in.long_side_px = 400;
+      in.scale_max = camera_scale_max(c);  // as in ID.png
+      in.orientation = "As the camera sees the scene: row 0 at the top, column 0 at the left. Colour "
+                       "scale to the 99th percentile of the pixels (" + html_number(in.scale_max) +
+                       " cd/m\u00b2); brighter pixels take the top colour" +
+                       (std::isfinite(c.max_cd_m2) ? " (max " + html_number(c.max_cd_m2) + ")." : ".");
+      svg_heatmap(h, in);
+    }
+    h << "</div>\n";
   }
   h << "<h2>Resolved spec</h2>\n<pre>" << html_escape(r.resolved_spec.dump(2)) << "</pre>\n</body></html>\n";
   return h.str();

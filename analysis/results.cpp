@@ -17,10 +17,10 @@
 #include <stdexcept>
 
 #include "analysis/axial_emission.h"
+#include "analysis/detector_png.h"
 #include "analysis/profile.h"
 #include "analysis/report_html.h"
 #include "core/exr_image.h"
-#include "core/png_image.h"
 #include "core/replicate_stats.h"
 
 namespace lg {
@@ -227,10 +227,7 @@ run_report reduce_run(const run_record& r) {
     const auto& d = r.detectors[i];
     const json& entry = detector_spec_entry(r.resolved_spec, d.id);
     cell_range roi = full_grid(d.nx, d.ny);
-    if (entry.contains("uniformity_roi_mm")) {
-      const auto& b = entry["uniformity_roi_mm"];
-      roi = roi_cells(d, b[0].get<double>(), b[1].get<double>(), b[2].get<double>(), b[3].get<double>());
-    }
+    if (entry.contains("uniformity_roi_mm")) roi = roi_cells(d, entry["uniformity_roi_mm"]);
     const json targets = entry.contains("uniformity_targets") ? entry["uniformity_targets"] : json();
     const bool has_photons = t.ledger.emitted > 0;  // not for the path tracer
     detector_stats hist = has_photons ? reduce_detector(d, t.detectors[i], t, r.emitted_lm, r.confidence)
@@ -342,9 +339,52 @@ run_report reduce_run(const run_record& r) {
   return rep;
 }
 
+namespace {
+
+// A column of a CSV sidecar: its header name, unit (null for a label or an index without one)
+// and what its values mean.
+nlohmann::json column(const std::string& name, const nlohmann::json& unit, const std::string& meaning) {
+  return {{"name", name}, {"unit", unit}, {"meaning", meaning}};
+}
+
+// What every sidecar of a run's CSVs says about the run: what the `#` lines once carried.
+nlohmann::json run_facts(const run_record& r) {
+  return {{"spec_name", r.spec_name},
+          {"spec_file", r.spec_file},
+          {"method", r.method},
+          {"photons", r.out.photons.ledger.emitted},
+          {"passes", r.out.passes_done},
+          {"batches", r.out.photons.batches},
+          {"seed", r.seed},
+          {"complete", r.out.complete},
+          {"confidence", r.confidence},
+          {"errors_from", error_source(r)}};
+}
+
+// Writes FILE.csv and its sidecar FILE.csv.json. The CSV starts with its header row so that
+// spreadsheets and data-frame readers take it without options; everything else about it
+// (units, meaning, the run) is in the sidecar.
+void write_csv_with_sidecar(const std::filesystem::path& csv_path, const std::string& csv,
+                            const std::string& title, nlohmann::json columns, const run_record& r,
+                            nlohmann::json extra = nlohmann::json::object()) {
+  nlohmann::json side = {{"file", csv_path.filename().string()},
+                         {"title", title},
+                         {"header_row", 1},
+                         {"undefined", "written as 'undefined' where a value is not defined (e.g. an "
+                                       "error from fewer than 2 batches or replicates)"},
+                         {"columns", std::move(columns)},
+                         {"run", run_facts(r)}};
+  side.update(extra);
+  write_file_atomic(csv_path.string(), csv);
+  write_file_atomic(csv_path.string() + ".json", side.dump(2) + "\n");
+}
+
+}  // namespace
+
 void write_results(const std::string& dir, const run_record& r, const run_report& rep,
                    const write_options& opt) {
   std::filesystem::create_directories(dir);
+  const std::string confidence = std::to_string(int(std::lround(100.0 * r.confidence))) + "%";
   for (size_t i = 0; i < r.detectors.size(); ++i) {
     const irradiance_detector& d = r.detectors[i];
     detector_stats s = rep.detectors[i];
@@ -353,45 +393,76 @@ void write_results(const std::string& dir, const run_record& r, const run_report
       const double nan = std::numeric_limits<double>::quiet_NaN();
       s.cell_lux.assign(size_t(d.nx) * size_t(d.ny), estimate{nan, nan, nan, nan});
     }
+    const bool cylinder = d.shape == detector_shape::cylinder;
+    const std::string x_meaning =
+        cylinder ? "cell centre along the cylinder axis, from its middle"
+                 : "cell centre along the detector frame's x (up x normal), from its centre";
+    const std::string y_meaning =
+        cylinder ? "cell centre's arc length on the unrolled cylinder from azimuth 0 (up) towards axis x up"
+                 : "cell centre along the detector frame's y (up), from its centre";
+    const std::string title = "lightguide irradiance detector '" + d.id + "' of spec '" + r.spec_name + "'";
+    const nlohmann::json detector_facts = {{"detector", d.id},
+                                           {"shape", cylinder ? "cylinder" : "plane"},
+                                           {"cells", {d.nx, d.ny}},
+                                           {"estimator", estimator_text(r, i)}};
     std::ostringstream csv;
     csv.precision(8);
-    csv << "# lightguide irradiance detector '" << d.id << "' of spec '" << r.spec_name << "' ("
-        << r.spec_file << ")\n"
-        << (d.shape == detector_shape::cylinder
-                ? "# x_mm, y_mm: cell centre on the unrolled cylinder: x along the axis from its "
-                  "middle, y = arc length from azimuth 0 (up) towards axis x up, mm\n"
-                : "# x_mm, y_mm: cell centre in the detector frame (x = up x normal, y = up), mm\n")
-        << "# illuminance_lux: lm/m^2 on the front side (" << estimator_text(r, i)
-        << "); stderr_lux: standard error of its noise, from " << error_source(r)
-        << "; bias_lux: estimated bias (density estimation only); error_lux: bound on the "
-           "absolute error at " << int(std::lround(100.0 * r.confidence)) << "% confidence\n"
-        << "# photons " << r.out.photons.ledger.emitted << ", seed " << r.seed
-        << (r.out.complete ? "" : ", INCOMPLETE run") << "\n"
-        << "x_mm,y_mm,illuminance_lux,stderr_lux,bias_lux,error_lux\n";
+    csv << "x_mm,y_mm,illuminance_lux,stderr_lux,bias_lux,error_lux\n";
     for (int iy = 0; iy < d.ny; ++iy)
       for (int ix = 0; ix < d.nx; ++ix) {
         const estimate& e = s.cell_lux[size_t(iy) * d.nx + ix];
         csv << d.cell_x(ix) << ',' << d.cell_y(iy) << ',' << csv_number(e.value) << ','
             << csv_number(e.stderr_) << ',' << csv_number(e.bias) << ',' << csv_number(e.error) << '\n';
       }
-    write_file_atomic((std::filesystem::path(dir) / (d.id + ".csv")).string(), csv.str());
+    const nlohmann::json cell_columns = {
+        column("x_mm", "mm", x_meaning),
+        column("y_mm", "mm", y_meaning),
+        column("illuminance_lux", "lx", "illuminance (lm/m^2) on the front side (" + estimator_text(r, i) + ")"),
+        column("stderr_lux", "lx", "standard error of the illuminance's noise, from " + error_source(r)),
+        column("bias_lux", "lx", "estimated bias (density estimation only; 0 otherwise)"),
+        column("error_lux", "lx", "bound on the absolute error at " + confidence + " confidence")};
+    const auto base = std::filesystem::path(dir);
+    write_csv_with_sidecar(base / (d.id + ".csv"), csv.str(), title + ": a row per cell, x varying fastest",
+                           cell_columns, r, detector_facts);
+
     const auto profiles = grid_profiles(detector_map(d, s.cell_lux));
-    write_file_atomic(
-        (std::filesystem::path(dir) / (d.id + "_profile.csv")).string(),
-        profile_csv(profiles, {"lightguide illuminance profiles of detector '" + d.id + "' of spec '" +
-                                   r.spec_name + "' (" + r.spec_file + ")",
-                               "photons " + std::to_string(r.out.photons.ledger.emitted) + ", seed " +
-                                   std::to_string(r.seed) + (r.out.complete ? "" : ", INCOMPLETE run")}));
+    write_csv_with_sidecar(base / (d.id + "_profile.csv"), profile_csv(profiles),
+                           "lightguide illuminance profiles of detector '" + d.id + "' of spec '" +
+                               r.spec_name + "'",
+                           profile_csv_columns(), r, detector_facts);
+
+    const nlohmann::json entry =
+        rep.summary.contains("detectors") ? rep.summary["detectors"].value(d.id, nlohmann::json::object())
+                                          : nlohmann::json::object();
+    if (cylinder && entry.contains("axial_emission")) {
+      // The emission along the guide, as in summary.json's axial_emission.
+      const nlohmann::json& a = entry.at("axial_emission");
+      const auto value = [](const nlohmann::json& v) {
+        return v.is_number() ? csv_number(v.get<double>()) : csv_number(NAN);
+      };
+      std::ostringstream ax;
+      ax.precision(8);
+      ax << "x_mm,lm_per_m,stderr_lm_per_m\n";
+      for (size_t k = 0; k < a["x_mm"].size(); ++k)
+        ax << value(a["x_mm"][k]) << ',' << value(a["lm_per_m"][k]) << ','
+           << value(a["stderr_lm_per_m"][k]) << '\n';
+      write_csv_with_sidecar(
+          base / (d.id + "_axial.csv"), ax.str(),
+          "lightguide axial emission of cylinder detector '" + d.id + "' of spec '" + r.spec_name + "'",
+          {column("x_mm", "mm", "centre of the axial band (a column of cells), along the axis from its middle"),
+           column("lm_per_m", "lm/m", "flux leaving the cylinder's inside per unit length, summed around the circumference"),
+           column("stderr_lm_per_m", "lm/m",
+                  r.out.method == solver_method::forward
+                      ? "standard error, from the band's counts in " + error_source(r)
+                      : "standard error, the cells' errors added in quadrature (cells taken as independent)")},
+          r, detector_facts);
+    }
+
     if (opt.csv_grid) {
       // Matrix form for spreadsheets: rows from the +y edge down, as the map is viewed.
       std::ostringstream g;
       g.precision(8);
-      g << "# lightguide irradiance detector '" << d.id << "' of spec '" << r.spec_name << "' ("
-        << r.spec_file << ")\n"
-        << "# illuminance in lux (lm/m^2); first row: cell centre x_mm, first column: cell "
-           "centre y_mm (detector frame), top row = +y edge\n"
-        << "# standard errors are in " << d.id << ".csv\n"
-        << "y_mm\\x_mm";
+      g << "y_mm\\x_mm";
       for (int ix = 0; ix < d.nx; ++ix) g << ',' << d.cell_x(ix);
       g << '\n';
       for (int iy = d.ny - 1; iy >= 0; --iy) {
@@ -399,7 +470,18 @@ void write_results(const std::string& dir, const run_record& r, const run_report
         for (int ix = 0; ix < d.nx; ++ix) g << ',' << csv_number(s.cell_lux[size_t(iy) * d.nx + ix].value);
         g << '\n';
       }
-      write_file_atomic((std::filesystem::path(dir) / (d.id + "_grid.csv")).string(), g.str());
+      nlohmann::json grid_facts = detector_facts;
+      grid_facts["layout"] =
+          "matrix: the header row holds the cells' x_mm (after the corner cell), the first column "
+          "their y_mm, the top data row is the +y edge; cells hold illuminance_lux, whose errors "
+          "are in " + d.id + ".csv";
+      write_csv_with_sidecar(
+          base / (d.id + "_grid.csv"), g.str(), title + ": illuminance as a matrix",
+          {column("y_mm\\x_mm", "mm", "corner cell; below it, the rows' cell centre y (" + y_meaning + ")"),
+           column("x_mm", "mm", "the header row's numbers: the columns' cell centre x (" + x_meaning + ")"),
+           column("illuminance_lux", "lx", "the matrix cells: illuminance (lm/m^2) on the front side (" +
+                                               estimator_text(r, i) + ")")},
+          r, grid_facts);
     }
 
     // EXR rows run top to bottom: the top row is the detector's +y edge.
@@ -408,19 +490,13 @@ void write_results(const std::string& dir, const run_record& r, const run_report
       for (int ix = 0; ix < d.nx; ++ix)
         img[size_t(d.ny - 1 - iy) * d.nx + ix] = float(s.cell_lux[size_t(iy) * d.nx + ix].value);
     write_exr_luminance((std::filesystem::path(dir) / (d.id + ".exr")).string(), d.nx, d.ny, img);
+    write_detector_png((std::filesystem::path(dir) / (d.id + ".png")).string(), d, s.cell_lux);
   }
   for (const camera_stats& c : rep.cameras) {
     if (c.meter) continue;  // one reading, in summary.json
     std::ostringstream csv;
     csv.precision(8);
-    csv << "# lightguide luminance camera '" << c.id << "' of spec '" << r.spec_name << "' ("
-        << r.spec_file << ")\n"
-        << "# px, py: pixel column and row (row 0 at the top); luminance_cd_m2: cd/m^2 (" << r.method
-        << ");\n"
-        << "# stderr_cd_m2: standard error of its noise, from " << error_source(r)
-        << "; bias_cd_m2: estimated bias (density estimation); error_cd_m2: bound on the absolute "
-           "error at " << int(std::lround(100.0 * r.confidence)) << "% confidence\n"
-        << "px,py,luminance_cd_m2,stderr_cd_m2,bias_cd_m2,error_cd_m2\n";
+    csv << "px,py,luminance_cd_m2,stderr_cd_m2,bias_cd_m2,error_cd_m2\n";
     std::vector<float> img(c.pixels.size());
     for (int y = 0; y < c.height; ++y)
       for (int x = 0; x < c.width; ++x) {
@@ -430,9 +506,18 @@ void write_results(const std::string& dir, const run_record& r, const run_report
         img[size_t(y) * c.width + x] = float(e.value);
       }
     const auto base = std::filesystem::path(dir) / c.id;
-    write_file_atomic(base.string() + ".csv", csv.str());
+    write_csv_with_sidecar(
+        base.string() + ".csv", csv.str(),
+        "lightguide luminance camera '" + c.id + "' of spec '" + r.spec_name + "': a row per pixel, px varying fastest",
+        {column("px", "pixel", "pixel column, 0 at the left"),
+         column("py", "pixel", "pixel row, 0 at the top"),
+         column("luminance_cd_m2", "cd/m^2", "luminance seen by the pixel (" + r.method + ")"),
+         column("stderr_cd_m2", "cd/m^2", "standard error of the luminance's noise, from " + error_source(r)),
+         column("bias_cd_m2", "cd/m^2", "estimated bias (density estimation only; 0 otherwise)"),
+         column("error_cd_m2", "cd/m^2", "bound on the absolute error at " + confidence + " confidence")},
+        r, {{"camera", c.id}, {"pixels", {c.width, c.height}}});
     write_exr_luminance(base.string() + ".exr", c.width, c.height, img);
-    write_png_grey(base.string() + ".png", c.width, c.height, tone_map(img));
+    write_camera_png(base.string() + ".png", c);
   }
   write_file_atomic((std::filesystem::path(dir) / "summary.json").string(),
                     rep.summary.dump(2) + "\n");

@@ -1,7 +1,9 @@
 // A finished run, reduced and written to a results directory: summary.json, a CSV and an EXR
-// per irradiance detector, and an EXR, a PNG preview and a CSV per luminance camera (meters
-// are read in summary.json). Every file is written under a temporary name and renamed, so a
-// killed run never leaves a half-written file.
+// per irradiance detector (plus ID_axial.csv for a cylinder), and an EXR, a PNG preview and a
+// CSV per luminance camera (meters are read in summary.json). Every CSV starts with its header
+// row; its units, meanings and the run it came from are in a sidecar FILE.csv.json. Every file
+// is written under a temporary name and renamed, so a killed run never leaves a half-written
+// file.
 #pragma once
 
 #include <nlohmann/json.hpp>

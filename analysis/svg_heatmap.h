@@ -1,7 +1,12 @@
-// SVG heatmap of a grid of values with a colour scale from 0 to a maximum, for report pages.
-// Grids larger than 96 x 96 are block-averaged so the page stays small.
+// SVG heatmap of a grid of values for report pages, drawn at the grid's real aspect ratio
+// with axes (4-6 ticks in mm, or pixels for cameras), a viridis colour bar from 0 to a maximum
+// with 4-6 ticks in one number format and the unit, optional outlines (the uniformity ROI),
+// and a note saying which way x and y run in the model. Grids larger than 96 cells along an
+// axis are block-averaged along it so the page stays small (each block drawn at its true
+// extent). Undefined (NaN) cells are grey.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <ostream>
 #include <string>
@@ -9,15 +14,38 @@
 
 namespace lg {
 
-// A dark-blue -> yellow ramp (viridis-like, 5 stops) at t in [0, 1], as "#rrggbb".
-std::string heatmap_colour(double t);
+// A closed outline in the map's coordinates (mm), e.g. a region of interest.
+struct heatmap_outline {
+  std::string label;
+  std::vector<std::array<double, 2>> points;
+};
+heatmap_outline rectangle_outline(const std::string& label, double x_min, double y_min,
+                                  double x_max, double y_max);
+// A 96-gon: within 0.05 % of the circle's radius.
+heatmap_outline circle_outline(const std::string& label, double cx, double cy, double radius);
 
-// Writes <figure> with an <svg>: values row-major, w x h, row 0 drawn at the top. The colour
-// scale runs from 0 to scale_max; NaN (the default) takes the grid's own maximum. Heatmaps
-// drawn side by side share scale_max so their colours compare. side_px: the longer side of
-// the map in CSS pixels.
-void svg_heatmap(std::ostream& out, const std::string& title, const std::string& unit,
-                 std::vector<double> values, int w, int h, double scale_max = NAN,
-                 double side_px = 320);
+struct heatmap_input {
+  std::string title, unit;      // unit of the values, e.g. "lux"
+  std::vector<double> values;   // row-major, nx x ny, row 0 drawn at the top
+  int nx = 0, ny = 0;
+  // The map's edges in axis units; y_up: y_max is the top edge (a detector), else y_min is
+  // (image rows, row 0 at the top).
+  double x_min = 0, x_max = 1, y_min = 0, y_max = 1;
+  bool y_up = true;
+  std::string x_name = "x", y_name = "y", axis_unit = "mm";
+  std::string orientation;      // which way x and y run in the model, printed under the map
+  double scale_max = NAN;       // colour scale top; NaN: the grid's own maximum
+  double long_side_px = 320;    // the map's longer side on the page (CSS px)
+  std::vector<heatmap_outline> outlines;
+};
+
+// The longer side (CSS px) of a map whose longer side is long_mm, on a page whose largest
+// detector's longer side is page_long_mm: proportional to the size, the largest at 480 px,
+// none below 200 px (a sensible max and a readable min).
+double heatmap_long_side_px(double long_mm, double page_long_mm);
+
+// Writes a <figure class="heatmap"> holding the <svg>. The map is the <rect class="map-frame">;
+// ticks are <text class="x-tick|y-tick|bar-tick">.
+void svg_heatmap(std::ostream& out, const heatmap_input& in);
 
 }  // namespace lg

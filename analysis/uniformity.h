@@ -9,6 +9,18 @@
 //   thirteen_point  min / max over those 9 plus 4 near-corner points at 1/12 and 11/12
 // A sample point takes the value of the ROI cell containing it: cell ix0 + floor(f * n), so on
 // an even cell count the 1/2 point picks the cell just above the centre.
+// Region of interest (spec key uniformity_roi_mm, detector frame, mm): a rectangle
+// [x_min, y_min, x_max, y_max], a circle {"circle": {"center": [x, y], "radius": r}} or a simple
+// polygon {"polygon": [[x, y], ...]} (>= 3 vertices, either orientation). Each cell carries its
+// share s in [0, 1] of its area inside the region (exact: the cell clipped by the rectangle,
+// circle or polygon). The mean and cv weight each cell by s (an area average over the region).
+// The min-based metrics (min_over_max, min_over_mean, the point sets) use the cells at least
+// half inside (s >= min_cell_share): a cell mostly outside reads mostly the light outside,
+// and a grid cell cut by a round aperture reads low in proportion to its share. The 9 and 13
+// points sit at the fractions above of the region's bounding box (mm) and take the cell at
+// least half inside that is nearest the point (the cell containing it when that one counts),
+// so points outside a circle or polygon are clipped to it. Without a region (or for a region on
+// cell edges) all this reduces to whole cells and the cell-index rule above.
 // A metric is NaN (null in JSON, with "value_reason") when its denominator is zero (an unlit
 // ROI); a null stderr, bias or error carries "stderr_reason" etc. the same way.
 //
@@ -29,7 +41,11 @@
 //     now check against the spread over seeds.
 //     Few photons in the dimmest cell: below low_count_photons (25, i.e. a 20 % Poisson
 //     error on that cell alone) the min-based metrics are noise-dominated and biased low; the
-//     result carries a warning. When every sub-sample's dimmest cell is empty but the full
+//     result carries a warning to trace more photons. Only cells counted by the min-based
+//     metrics (at least half inside the ROI) are considered. Cells with no photon while every
+//     lit counted cell holds >= 25 are taken as outside the light (a step from >= 25 photons
+//     to none is no Poisson fluctuation of a smooth field): more photons would not light them,
+//     so the warning says the region reaches past the light instead. When every sub-sample's dimmest cell is empty but the full
 //     sample's is not, the split variance is 0 and a min-based metric's standard error is
 //     taken as its value / sqrt(photons in its dimmest cell), that cell's Poisson error.
 //   sppm / path: parametric bootstrap from the per-cell standard errors (cells drawn as
@@ -59,15 +75,54 @@ int uniformity_metric_index(const std::string& name);
 // cv is better when lower; every other metric when higher.
 inline bool uniformity_lower_is_better(int metric) { return metric == 2; }
 
-// Cell index range [ix0, ix1) x [iy0, iy1) of a row-major nx x ny grid.
+// A cell counts for the min-based metrics when at least this share of it lies inside the ROI.
+inline constexpr double min_cell_share = 0.5;
+
+// Cell index range [ix0, ix1) x [iy0, iy1) of a row-major nx x ny grid, with each cell's share
+// inside the ROI (row-major over the range; empty: every cell wholly inside) and, for a shaped
+// ROI, its 13 sample cells (else they follow from the range, see uniformity_points).
 struct cell_range {
   int ix0 = 0, iy0 = 0, ix1 = 0, iy1 = 0;
+  std::vector<double> share{};
+  std::optional<std::array<std::array<int, 2>, 13>> points{};
   int nx() const { return ix1 - ix0; }
   int ny() const { return iy1 - iy0; }
+  // Share of grid cell (ix, iy), which must lie in the range.
+  double share_of(int ix, int iy) const {
+    return share.empty() ? 1.0 : share[size_t(iy - iy0) * size_t(nx()) + size_t(ix - ix0)];
+  }
+  bool counts(int ix, int iy) const { return share_of(ix, iy) >= min_cell_share; }
 };
-inline cell_range full_grid(int nx, int ny) { return {0, 0, nx, ny}; }
-// Cells whose centres lie in [x_min, x_max] x [y_min, y_max] (mm, detector frame); the range
-// is empty when none does.
+inline cell_range full_grid(int nx, int ny) {
+  cell_range r;
+  r.ix1 = nx;
+  r.iy1 = ny;
+  return r;
+}
+
+// A region of interest in the detector frame (mm), see the top of this file.
+struct roi_shape {
+  enum class kind { rectangle, circle, polygon };
+  kind type = kind::rectangle;
+  std::array<double, 4> box{};                  // rectangle: x_min, y_min, x_max, y_max
+  std::array<double, 2> center{};               // circle
+  double radius = 0.0;                          // circle
+  std::vector<std::array<double, 2>> vertices;  // polygon
+  // Bounding box [x_min, y_min, x_max, y_max].
+  std::array<double, 4> bounds() const;
+};
+roi_shape roi_rectangle(double x_min, double y_min, double x_max, double y_max);
+roi_shape roi_circle(double cx, double cy, double radius);
+roi_shape roi_polygon(std::vector<std::array<double, 2>> vertices);
+// A uniformity_roi_mm value as the spec reader accepted it (lightguide/spec_detectors.cpp).
+roi_shape roi_from_json(const nlohmann::json& roi_mm);
+// Exact share of the cell [x0, x1] x [y0, y1] (x0 < x1, y0 < y1) inside the region.
+double roi_share(const roi_shape& roi, double x0, double y0, double x1, double y1);
+
+// The cells overlapping the region with their shares and sample points; the range is empty
+// when no cell overlaps it.
+cell_range roi_cells(const irradiance_detector& d, const roi_shape& roi);
+cell_range roi_cells(const irradiance_detector& d, const nlohmann::json& roi_mm);
 cell_range roi_cells(const irradiance_detector& d, double x_min, double y_min, double x_max,
                      double y_max);
 

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include "analysis/compare_report.h"
 #include "analysis/results.h"
 #include "analysis/uniformity.h"
+#include "cli/count_option.h"
 #include "cli/output_dir.h"
 #include "cli/run_command.h"
 #include "cli/signals.h"
@@ -37,6 +39,7 @@ struct compare_options {
   std::string out;
   std::optional<uint64_t> photons, seed;
   std::optional<int> threads;
+  bool quiet = false;                   // no progress lines or ranking table
   std::atomic<bool>* cancel = nullptr;  // set by SIGINT/SIGTERM
 
   bool cancelled() const { return cancel && cancel->load(); }
@@ -47,6 +50,7 @@ struct planned_run {
   std::string spec;        // file the child runs
   std::string parameters;  // "pointer=value; ..." or the spec file
   nlohmann::json variant_spec;  // a variant's full spec, written to `spec` once DIR is locked
+  std::vector<std::string> pointers;  // what the variant sets
 };
 
 // How a child ended: its exit code, or the signal that killed it.
@@ -119,11 +123,31 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
-std::string num(const nlohmann::json& v) {
+// A number as summary.json has it (shortest round trip, so the CSV loses nothing); "" when
+// undefined.
+std::string num(const nlohmann::json& v) { return v.is_number() ? v.dump() : std::string(); }
+
+// A parameter's value in its CSV cell: numbers as numbers, text unquoted (CSV-quoted only if
+// it must be), true/false; "" when the run's spec has none there.
+std::string parameter_cell(const nlohmann::json& v) {
   if (v.is_null()) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.8g", v.get<double>());
-  return buf;
+  if (v.is_string()) return csv_field(v.get<std::string>());
+  return v.dump();
+}
+
+// A folder name from a spec file's stem that a shell takes without quoting: characters other
+// than [A-Za-z0-9._-] become '_'.
+std::string shell_safe(std::string s) {
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) && static_cast<unsigned char>(c) < 128) &&
+        c != '.' && c != '_' && c != '-')
+      c = '_';
+  return s;
+}
+
+std::string folded(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
 }
 
 std::vector<planned_run> plan(const compare_options& o) {
@@ -148,20 +172,25 @@ std::vector<planned_run> plan(const compare_options& o) {
       const fs::path dir = fs::path(o.out) / v.name;
       std::string params;
       for (const auto& [ptr, value] : v.set) params += (params.empty() ? "" : "; ") + ptr + "=" + value.dump();
-      runs.push_back({v.name, (dir / "spec.json").string(), params, std::move(j)});
+      std::vector<std::string> pointers;
+      for (const auto& [ptr, _] : v.set) pointers.push_back(ptr);
+      runs.push_back({v.name, (dir / "spec.json").string(), params, std::move(j), std::move(pointers)});
     }
   } else {
     for (const std::string& spec : o.specs) {
       load_design(spec);  // every spec error before any run
       // The stem names the run's folder in DIR: never ".", "..", hidden, or compare's files.
-      std::string stem = fs::path(spec).stem().string();
-      std::string lower = stem;
-      for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+      // Shell-safe, and unique with letter case ignored (a case-insensitive file system would
+      // put "A" and "a" in one folder); a clash gets -2, -3, ... in the order given.
+      std::string stem = shell_safe(fs::path(spec).stem().string());
+      const std::string lower = folded(stem);
       if (stem.empty() || stem[0] == '.' || stem[0] == '-' || lower == "comparison" ||
-          lower == "report.html" || lower == "comparison.csv")
+          lower == "report.html" || lower == "comparison.csv" || lower == "comparison.csv.json")
         stem = "spec-" + stem;
       std::string name = stem;
-      for (int k = 2; std::any_of(runs.begin(), runs.end(), [&](auto& r) { return r.name == name; }); ++k)
+      for (int k = 2; std::any_of(runs.begin(), runs.end(),
+                                  [&](auto& r) { return folded(r.name) == folded(name); });
+           ++k)
         name = stem + "-" + std::to_string(k);
       runs.push_back({name, spec, spec});
     }
@@ -216,7 +245,7 @@ int run_compare(const compare_options& o) {
       continue;
     }
     const std::string dir = (fs::path(o.out) / p.name).string();
-    std::fprintf(stderr, "compare: running %s\n", p.name.c_str());
+    if (!o.quiet) std::fprintf(stderr, "compare: running %s\n", p.name.c_str());
     const child_end end = run_child(p, dir, o);
     // An interrupted child exits 130 after writing; one stopped before it could catch the
     // signal has nothing to show.
@@ -243,20 +272,60 @@ int run_compare(const compare_options& o) {
     rows.push_back(std::move(r));
   }
 
-  // comparison.csv
+  // comparison.csv: header row first; a column per varied parameter (leaves of a structured
+  // value get their own pointer, /detectors/0/center/2), each run's value from its own spec.
+  std::vector<std::string> param_columns;
+  std::vector<std::map<std::string, nlohmann::json>> param_values(rows.size());
+  for (size_t k = 0; k < rows.size(); ++k)
+    for (const planned_run& p : runs)
+      for (const std::string& ptr : p.pointers) {
+        const nlohmann::json& spec = rows[k].run->variant_spec;
+        const nlohmann::json::json_pointer jp(ptr);
+        if (!spec.contains(jp)) continue;
+        const nlohmann::json& v = spec.at(jp);
+        const nlohmann::json leaves =
+            v.is_structured() && !v.empty() ? v.flatten() : nlohmann::json{{"", v}};
+        for (const auto& [leaf, value] : leaves.items()) {
+          const std::string col = ptr + leaf;
+          if (std::find(param_columns.begin(), param_columns.end(), col) == param_columns.end())
+            param_columns.push_back(col);
+          param_values[k][col] = value;
+        }
+      }
+  const bool by_spec = o.specs.size() > 1;  // separate specs: the file is the parameter
+  nlohmann::json columns = nlohmann::json::array();
+  const auto column = [&](const std::string& name, const nlohmann::json& unit, const std::string& meaning) {
+    columns.push_back({{"name", name}, {"unit", unit}, {"meaning", meaning}});
+  };
+  column("name", nullptr, "the run, and its folder in this directory");
+  if (by_spec) column("spec", nullptr, "the spec file the run read");
+  for (const std::string& c : param_columns)
+    column(c, nullptr, "the value at this JSON pointer of the run's spec (units as in the spec)");
   std::ostringstream csv;
-  csv << "# lightguide compare: " << rows.size() << " runs; efficiency = detector flux / emitted flux;"
-      << " uniformity metrics as in summary.json, *_stderr their Monte Carlo standard errors;"
-      << " status ok, interrupted (results so far), not run or failed (exit N / signal N)\n";
-  csv << "name,parameters";
+  csv << "name";
+  if (by_spec) csv << ",spec";
+  for (const std::string& c : param_columns) csv << ',' << csv_field(c);
   for (const std::string& id : detector_ids) {
     csv << ',' << id << ":efficiency," << id << ":efficiency_stderr";
-    for (const char* m : uniformity_metric_names) csv << ',' << id << ':' << m << ',' << id << ':' << m << "_stderr";
+    column(id + ":efficiency", "1", "detector flux / emitted flux");
+    column(id + ":efficiency_stderr", "1", "its Monte Carlo standard error");
+    for (const char* m : uniformity_metric_names) {
+      csv << ',' << id << ':' << m << ',' << id << ':' << m << "_stderr";
+      column(id + ":" + m, "1", std::string("uniformity metric ") + m + ", as in summary.json");
+      column(id + ":" + m + "_stderr", "1", "its Monte Carlo standard error");
+    }
     csv << ',' << id << ":pass";
+    column(id + ":pass", nullptr, "true when every uniformity target is met; empty without targets");
   }
   csv << ",runtime_s,status\n";
-  for (const row& r : rows) {
-    csv << csv_field(r.run->name) << ',' << csv_field(r.run->parameters);
+  column("runtime_s", "s", "wall time of the run");
+  column("status", nullptr, "ok, interrupted (results so far), not run, or failed (exit N / signal N)");
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const row& r = rows[k];
+    csv << csv_field(r.run->name);
+    if (by_spec) csv << ',' << csv_field(r.run->spec);
+    for (const std::string& c : param_columns)
+      csv << ',' << (param_values[k].count(c) ? parameter_cell(param_values[k][c]) : std::string());
     for (const std::string& id : detector_ids) {
       const auto& dets = r.summary["detectors"];
       if (!dets.contains(id)) {
@@ -271,8 +340,16 @@ int run_compare(const compare_options& o) {
     }
     csv << ',' << (std::isnan(r.seconds) ? std::string() : num(r.seconds)) << ',' << csv_field(r.status) << '\n';
   }
+  const nlohmann::json sidecar = {
+      {"file", "comparison.csv"},
+      {"title", "lightguide compare: " + std::to_string(rows.size()) + " runs"},
+      {"header_row", 1},
+      {"empty_cell", "a value the run does not have (not run, failed, undefined statistic)"},
+      {"columns", columns},
+      {"specs", o.specs}};
   const fs::path staged = out.stage();
   write_file_atomic((staged / "comparison.csv").string(), csv.str());
+  write_file_atomic((staged / "comparison.csv.json").string(), sidecar.dump(2) + "\n");
   // Ranked table on the first detector's efficiency.
   const std::string key = detector_ids.empty() ? "" : detector_ids[0];
   const auto eff = [&](const row& r) {
@@ -305,34 +382,36 @@ int run_compare(const compare_options& o) {
                     compare_report_html(title, entries, rank, detector_ids));
   out.commit(variant_dirs);
 
-  std::printf("ranked by efficiency on detector '%s'\n", key.c_str());
-  std::printf("  %4s %-28s %20s %20s %20s %5s %9s  %s\n", "rank", "variant", "efficiency", "min_over_max",
-              "cv", "pass", "runtime_s", "status");
-  for (size_t k = 0; k < order.size(); ++k) {
-    const row& r = *order[k];
-    const auto& dets = r.summary["detectors"];
-    const auto pm = [](const nlohmann::json& v, const nlohmann::json& e) {
-      if (v.is_null()) return std::string("-");
-      char buf[48];
-      std::snprintf(buf, sizeof buf, "%.4f +- %.4f", v.get<double>(), e.is_null() ? 0.0 : e.get<double>());
-      return std::string(buf);
-    };
-    std::string e = "-", u = "-", cv = "-", pass = "";
-    if (dets.contains(key)) {
-      const auto& d = dets[key];
-      e = pm(d["efficiency"], d["efficiency_stderr"]);
-      u = pm(d["uniformity"]["min_over_max"]["value"], d["uniformity"]["min_over_max"]["stderr"]);
-      cv = pm(d["uniformity"]["cv"]["value"], d["uniformity"]["cv"]["stderr"]);
-      if (d["uniformity"].contains("pass")) pass = d["uniformity"]["pass"].get<bool>() ? "yes" : "NO";
+  if (!o.quiet) {
+    std::printf("ranked by efficiency on detector '%s'\n", key.c_str());
+    std::printf("  %4s %-28s %20s %20s %20s %5s %9s  %s\n", "rank", "variant", "efficiency", "min_over_max",
+                "cv", "pass", "runtime_s", "status");
+    for (size_t k = 0; k < order.size(); ++k) {
+      const row& r = *order[k];
+      const auto& dets = r.summary["detectors"];
+      const auto pm = [](const nlohmann::json& v, const nlohmann::json& e) {
+        if (v.is_null()) return std::string("-");
+        char buf[48];
+        std::snprintf(buf, sizeof buf, "%.4f +- %.4f", v.get<double>(), e.is_null() ? 0.0 : e.get<double>());
+        return std::string(buf);
+      };
+      std::string e = "-", u = "-", cv = "-", pass = "";
+      if (dets.contains(key)) {
+        const auto& d = dets[key];
+        e = pm(d["efficiency"], d["efficiency_stderr"]);
+        u = pm(d["uniformity"]["min_over_max"]["value"], d["uniformity"]["min_over_max"]["stderr"]);
+        cv = pm(d["uniformity"]["cv"]["value"], d["uniformity"]["cv"]["stderr"]);
+        if (d["uniformity"].contains("pass")) pass = d["uniformity"]["pass"].get<bool>() ? "yes" : "NO";
+      }
+      char seconds[32] = "-";
+      if (!std::isnan(r.seconds)) std::snprintf(seconds, sizeof seconds, "%.2f", r.seconds);
+      std::printf("  %4zu %-28s %20s %20s %20s %5s %9s  %s\n", k + 1, r.run->name.c_str(), e.c_str(),
+                  u.c_str(), cv.c_str(), pass.c_str(), seconds, r.status.c_str());
     }
-    char seconds[32] = "-";
-    if (!std::isnan(r.seconds)) std::snprintf(seconds, sizeof seconds, "%.2f", r.seconds);
-    std::printf("  %4zu %-28s %20s %20s %20s %5s %9s  %s\n", k + 1, r.run->name.c_str(), e.c_str(),
-                u.c_str(), cv.c_str(), pass.c_str(), seconds, r.status.c_str());
+    std::printf("comparison in %s and %s\n", (fs::path(o.out) / "comparison.csv").string().c_str(),
+                (fs::path(o.out) / "report.html").string().c_str());
+    std::fflush(stdout);
   }
-  std::printf("comparison in %s and %s\n", (fs::path(o.out) / "comparison.csv").string().c_str(),
-              (fs::path(o.out) / "report.html").string().c_str());
-  std::fflush(stdout);
   if (o.cancelled()) {
     std::fprintf(stderr, "compare: interrupted; the comparison holds what finished\n");
     return exit_interrupted;
@@ -355,10 +434,10 @@ compare_subcommand add_compare_command(CLI::App& parent, std::atomic<bool>* canc
   CLI::App* app = parent.add_subcommand("compare", "run the variants of a spec, or several specs, and compare");
   app->add_option("specs", o->specs, "design spec with variants/sweep, or several specs")->required();
   app->add_option("-o,--output", o->out, "results directory (one sub-directory per variant)")->required();
-  app->add_option("--photons", o->photons, "photon count for every run")
-      ->check(CLI::Range(uint64_t(1), uint64_t(1'000'000'000'000)));
-  app->add_option("--seed", o->seed, "random seed for every run");
-  app->add_option("--threads", o->threads, "worker threads per run, 0 = all cores")->check(CLI::Range(0, 1024));
+  add_count(app, "--photons", o->photons, 1, 1'000'000'000'000, "photon count for every run (1e6 form too)");
+  add_count(app, "--seed", o->seed, 0, uint64_t(INT64_MAX), "random seed for every run");
+  add_count(app, "--threads", o->threads, 0, 1024, "worker threads per run, 0 = all cores");
+  app->add_flag("-q,--quiet", o->quiet, "no progress lines or ranking table (errors and warnings stay)");
   return {app, [o] { return run_compare(*o); }};
 }
 

@@ -1,12 +1,15 @@
 // lightguide compare SPEC -o DIR [--photons N] [--seed S] [--threads T]
 //   runs the base spec and every variant and sweep point of SPEC (lightguide/variants.h);
 // lightguide compare A.json B.json ... -o DIR
-//   runs separate specs, each named by its file stem.
+//   runs separate specs, each named by its file stem (characters a shell would need quoted
+//   become '_'; a clash, letter case ignored, gets -2, -3, ...).
 // Each run is a `lightguide run` child process writing DIR/<name>/ (a variant's spec is
 // written there as spec.json, with relative mesh file paths made absolute). Writes
-// DIR/comparison.csv -- a row per variant: name, parameters, per detector efficiency and every
-// uniformity metric with standard errors and the pass flag, runtime, status (ok, interrupted,
-// not run, failed (...)) -- and prints a table
+// DIR/comparison.csv -- header row first, then a row per variant: name (its folder), a column
+// per varied parameter named by its JSON pointer (numbers as numbers; several specs: the spec
+// file), per detector efficiency and every uniformity metric with standard errors and the pass
+// flag, runtime, status (ok, interrupted, not run, failed (...)); units and meanings in
+// DIR/comparison.csv.json -- and prints a table
 // ranked by the first detector's efficiency, and DIR/report.html, the variants side by side
 // (analysis/compare_report.h).
 // Every variant is loaded as a full spec before the first run (cli/variant_check.h; exit 2).

@@ -1,9 +1,14 @@
 #include "cli/run_command.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
+
+#include <tbb/info.h>
 
 #include "analysis/results.h"
 #include "cli/checkpoint_file.h"
@@ -20,85 +25,101 @@ namespace {
 
 using nlohmann::json;
 
-// Uniformity metrics per detector, value ± stderr, with pass/FAIL where a target is set.
-void print_uniformity(const run_report& rep) {
-  std::printf("  %-20s", "uniformity");
-  for (const char* m : uniformity_metric_names) std::printf(" %19s", m);
-  std::printf("\n");
+// Undefined numbers (e.g. the error bound of a single replicate) print as "-", never nan.
+std::string number_text(double v, const char* f) {
+  char b[32];
+  if (!std::isfinite(v)) return "-";
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// Uniformity metrics per detector, value ± stderr, with pass/FAIL where a target is set; the
+// warnings of a detector follow the table.
+void print_uniformity(const run_report& rep, int width) {
+  std::vector<std::vector<std::string>> rows{{"uniformity"}};
+  for (const char* m : uniformity_metric_names) rows[0].push_back(m);
+  std::vector<std::pair<std::string, std::string>> warnings;
   for (const auto& d : rep.detectors) {
     const auto& u = rep.summary["detectors"][d.id]["uniformity"];
-    std::printf("  %-20s", d.id.c_str());
+    rows.push_back({d.id});
     for (const char* m : uniformity_metric_names) {
       const auto& e = u[m];
-      char cell[64];
       // Undefined statistics are null in the summary: printed as "-", never read as numbers.
-      const auto num = [](const json& v, const char* fmt) {
-        char b[32];
-        if (!v.is_number()) return std::string("-");
-        std::snprintf(b, sizeof b, fmt, v.get<double>());
-        return std::string(b);
+      const auto num = [](const json& v) {
+        return v.is_number() ? number_text(v.get<double>(), "%.3f") : "-";
       };
-      if (!e["value"].is_number()) std::snprintf(cell, sizeof cell, "-");
-      else
-        std::snprintf(cell, sizeof cell, "%s±%s%s", num(e["value"], "%.3f").c_str(),
-                      num(e["stderr"], "%.3f").c_str(),
-                      e.contains("pass") ? (e["pass"].get<bool>() ? " ok" : " FAIL") : "");
-      std::printf(" %19s", cell);
+      rows.back().push_back(
+          !e["value"].is_number()
+              ? "-"
+              : num(e["value"]) + "±" + num(e["stderr"]) +
+                    (e.contains("pass") ? (e["pass"].get<bool>() ? " ok" : " FAIL") : ""));
     }
-    std::printf("\n");
-    if (u.contains("warning"))
-      std::printf("  %-20s warning: %s\n", "", u["warning"].get<std::string>().c_str());
+    if (u.contains("warning")) warnings.emplace_back(d.id, u["warning"].get<std::string>());
   }
+  print_fitted_table(stdout, rows, width);
+  for (const auto& [id, w] : warnings)
+    print_wrapped_text(stdout, id + ": warning: " + w, width, "  ", "    ");
 }
+
+// The run's summary on stdout, fitted to the terminal (cli/progress_bar.h).
 void print_table(const run_record& r, const run_report& rep, const std::string& dir) {
-  // Undefined numbers (e.g. the error bound of a single replicate) print as "-", never nan.
-  const auto fmt = [](double v, const char* f) {
-    char b[32];
-    if (!std::isfinite(v)) return std::string("-");
-    std::snprintf(b, sizeof b, f, v);
-    return std::string(b);
-  };
+  const int width = terminal_columns();
   const auto& L = rep.summary["ledger"];
   const std::string work = r.method == "path" ? std::to_string(r.out.passes_done) + " passes"
                            : r.method == "forward"
                                ? std::to_string(r.out.photons.ledger.emitted) + " photons"
                                : std::to_string(r.out.passes_done) + " passes, " +
                                      std::to_string(r.out.photons.ledger.emitted) + " photons";
-  std::printf("%s: %s, %s in %.2f s (%s%s)\n", r.spec_name.c_str(), r.method.c_str(), work.c_str(),
-              r.out.seconds, r.out.complete ? "complete" : "INCOMPLETE",
-              r.out.stopped_by == "time_limit_s"   ? ", time limit"
-              : r.out.stopped_by == "target_error" ? ", target error reached"
-                                                   : "");
-  if (!L.is_null())
-    std::printf("  emitted %.6g lm = detected %.6g + absorbed %.6g + escaped %.6g + returned "
-                "%.6g + terminated %.6g\n",
-                L["emitted_lm"].get<double>(), L["detected_lm"].get<double>(),
-                L["absorbed_lm"].get<double>(), L["escaped_lm"].get<double>(),
-                L["returned_lm"].get<double>(), L["terminated_lm"].get<double>());
+  char took[96];
+  std::snprintf(took, sizeof took, "in %.2f s (%s%s)", r.out.seconds,
+                r.out.complete ? "complete" : "INCOMPLETE",
+                r.out.stopped_by == "time_limit_s"   ? ", time limit"
+                : r.out.stopped_by == "target_error" ? ", target error reached"
+                                                     : "");
+  print_wrapped_text(stdout, r.spec_name + ": " + r.method + ", " + work + " " + took, width, "",
+                     "  ");
+  if (!L.is_null()) {
+    const auto lm = [&](const char* k) { return number_text(L[k].get<double>(), "%.6g"); };
+    // Each term stays whole on a line.
+    print_wrapped(stdout,
+                  {"emitted " + lm("emitted_lm") + " lm", "= detected " + lm("detected_lm"),
+                   "+ absorbed " + lm("absorbed_lm"), "+ escaped " + lm("escaped_lm"),
+                   "+ returned " + lm("returned_lm"), "+ terminated " + lm("terminated_lm")},
+                  width, "  ", "    ");
+  }
   const int conf = int(std::lround(100.0 * r.confidence));
   if (!rep.detectors.empty()) {
-    std::printf("  %-20s %12s %18s %11s %12s %12s %12s\n", "detector", "flux_lm", "efficiency",
-                ("error(" + std::to_string(conf) + "%)").c_str(), "mean_lux", "min_lux", "max_lux");
+    std::vector<std::vector<std::string>> rows{{"detector", "flux_lm", "efficiency",
+                                                "error(" + std::to_string(conf) + "%)", "mean_lux",
+                                                "min_lux", "max_lux"}};
     for (const auto& d : rep.detectors)
-      std::printf("  %-20s %12s %9s±%-7s %11s %12s %12s %12s\n", d.id.c_str(),
-                  fmt(d.flux_lm.value, "%.5g").c_str(), fmt(d.efficiency.value, "%.5f").c_str(),
-                  fmt(d.efficiency.stderr_, "%.5f").c_str(), fmt(d.efficiency.error, "%.5f").c_str(),
-                  fmt(d.mean_lux, "%.5g").c_str(), fmt(d.min_lux, "%.5g").c_str(),
-                  fmt(d.max_lux, "%.5g").c_str());
-    print_uniformity(rep);
+      rows.push_back({d.id, number_text(d.flux_lm.value, "%.5g"),
+                      number_text(d.efficiency.value, "%.5f") + "±" +
+                          number_text(d.efficiency.stderr_, "%.5f"),
+                      number_text(d.efficiency.error, "%.5f"), number_text(d.mean_lux, "%.5g"),
+                      number_text(d.min_lux, "%.5g"), number_text(d.max_lux, "%.5g")});
+    print_fitted_table(stdout, rows, width);
+    print_uniformity(rep, width);
   }
+  const std::string at = "(" + std::to_string(conf) + "%),";
   for (const auto& c : rep.cameras) {
     if (c.meter) {
-      std::printf("  meter  %-13s %s cd/m^2, error bound %s (%d%%), bias %s\n", c.id.c_str(),
-                  fmt(c.mean.value, "%.5g").c_str(), fmt(c.mean.error, "%.3g").c_str(), conf,
-                  fmt(c.mean.bias, "%+.3g").c_str());
+      print_wrapped(stdout,
+                    {"meter " + c.id, number_text(c.mean.value, "%.5g") + " cd/m^2,",
+                     "error bound " + number_text(c.mean.error, "%.3g") + " " + at,
+                     "bias " + number_text(c.mean.bias, "%+.3g")},
+                    width, "  ", "    ");
       continue;
     }
-    std::printf("  camera %-13s mean %s cd/m^2, error bound %s (%d%%), bias %s (min %s, max %s) "
-                "over %d x %d pixels\n",
-                c.id.c_str(), fmt(c.mean.value, "%.5g").c_str(), fmt(c.mean.error, "%.3g").c_str(),
-                conf, fmt(c.mean.bias, "%+.3g").c_str(), fmt(c.min_cd_m2, "%.5g").c_str(),
-                fmt(c.max_cd_m2, "%.5g").c_str(), c.width, c.height);
+    print_wrapped(
+        stdout,
+        {"camera " + c.id, "mean " + number_text(c.mean.value, "%.5g") + " cd/m^2,",
+         "error bound " + number_text(c.mean.error, "%.3g") + " " + at,
+         "bias " + number_text(c.mean.bias, "%+.3g"),
+         "(min " + number_text(c.min_cd_m2, "%.5g") + ",",
+         "max " + number_text(c.max_cd_m2, "%.5g") + ")",
+         "over " + std::to_string(c.width) + " x " + std::to_string(c.height) + " pixels"},
+        width, "  ", "    ");
   }
   std::printf("results in %s\n", dir.c_str());
 }
@@ -181,7 +202,66 @@ void apply_photon_option(design& d, uint64_t n) {
   s.photons = s.photons_per_pass * uint64_t(s.passes);
 }
 
+// The line a run starts with: what is traced, how much, and on how many threads.
+void print_run_line(const std::string& what, const design& d, int threads) {
+  const solver_settings& s = d.solver;
+  std::vector<std::string> t{"lightguide: " + what + ",",
+                             "method " + std::string(method_name(s.method)) + ","};
+  char b[96];
+  if (s.method == solver_method::forward) {
+    std::snprintf(b, sizeof b, "%llu photons,", (unsigned long long)s.photons);
+    t.push_back(s.photons > 0 ? b : "open-ended rounds,");
+  } else {
+    std::string work = s.passes > 0 ? std::to_string(s.passes) + " passes" : "open-ended passes";
+    if (s.method != solver_method::path && s.photons_per_pass > 0)
+      work += " of " + std::to_string(s.photons_per_pass) + " photons";
+    t.push_back(work + ",");
+  }
+  if (s.time_limit_s > 0) {
+    std::snprintf(b, sizeof b, "time limit %g s,", s.time_limit_s);
+    t.push_back(b);
+  }
+  if (s.target_error > 0) {
+    std::snprintf(b, sizeof b, "target error %g,", s.target_error);
+    t.push_back(b);
+  }
+  t.push_back("seed " + std::to_string(s.seed) + ",");
+  t.push_back(std::to_string(threads) + (threads == 1 ? " thread" : " threads"));
+  print_wrapped(stderr, t, terminal_columns(), "", "  ");
+}
+
 }  // namespace
+
+uint64_t parse_count(const std::string& text, uint64_t lo, uint64_t hi) {
+  const auto out_of_range = [&] {
+    return std::invalid_argument("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                 "], got " + text);
+  };
+  const json j = json::parse(text, nullptr, false);  // the spec's number syntax, no more
+  if (j.is_discarded() || !j.is_number()) {
+    // A number too large for a double (1e400) is a number still, out of range.
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(text.c_str(), &end);
+    if (j.is_discarded() && !text.empty() && *end == '\0' && errno == ERANGE && std::isinf(v))
+      throw out_of_range();
+    throw std::invalid_argument("must be a number, got '" + text + "'");
+  }
+  if (j.is_number_integer()) {
+    if (!j.is_number_unsigned() && j.get<int64_t>() < 0) throw out_of_range();
+    const uint64_t v = j.get<uint64_t>();
+    if (v < lo || v > hi) throw out_of_range();
+    return v;
+  }
+  const double v = j.get<double>();
+  if (std::isfinite(v) && v != std::floor(v))
+    throw std::invalid_argument("must be an integer, got " + text);
+  if (!(v >= double(lo) && v <= double(hi))) throw out_of_range();
+  // Beyond 2^53 a double is no exact integer: such a count must be written in digits.
+  if (v > 9007199254740992.0)
+    throw std::invalid_argument("must be written in digits above 2^53, got " + text);
+  return uint64_t(v);
+}
 
 int run_command(run_options o) {
   checkpoint_file resumed;
@@ -199,6 +279,16 @@ int run_command(run_options o) {
       if (resumed.meta.at(k) != meta.at(k))
         throw checkpoint_error(checkpoint_path(o.resume) + ": the run's " + k + " was " +
                                resumed.meta.at(k).dump() + ", the spec now gives " + meta.at(k).dump());
+  }
+  // 0 means all cores: the count the solvers' task arenas then get.
+  const int threads = d.solver.threads > 0 ? d.solver.threads : tbb::info::default_concurrency();
+  if (!o.quiet) {
+    const std::string unit = d.solver.method == solver_method::forward ? "round " : "pass ";
+    print_run_line(resuming ? "resuming " + o.resume + " after " + unit +
+                                  std::to_string(resumed.meta.value("passes_done", 0)) + " (" +
+                                  spec_as_given + ")"
+                            : spec_as_given,
+                   d, threads);
   }
   // The results folder is checked, created and locked before any tracing; a spec that sits in
   // it (compare's variants) does not make it foreign.
@@ -239,7 +329,7 @@ int run_command(run_options o) {
   rec.cameras = d.scn->cameras();
   rec.emitted_lm = d.scn->total_flux_lm();
   rec.seed = d.solver.seed;
-  rec.threads = d.solver.threads;
+  rec.threads = threads;  // as run, for timing.json (results never depend on it)
   rec.confidence = d.solver.confidence;
   rec.method = method_name(d.solver.method);
   rec.warnings = d.warnings;
@@ -249,8 +339,7 @@ int run_command(run_options o) {
   control.cancel = o.cancel;
   control.checkpoint_every = o.checkpoint_every;
   control.progress = [&](const progress_info& p) {
-    const uint64_t scale = 1000;
-    bar.update(uint64_t(std::lround(p.fraction * scale)), scale);
+    bar.update(p.fraction, p.passes_done, p.passes_total);
     if (o.stop_after > 0 && p.passes_done >= o.stop_after && o.cancel) o.cancel->store(true);
   };
   // Results come first: a checkpoint that cannot be written is a warning and the run goes on;
@@ -283,7 +372,14 @@ int run_command(run_options o) {
     std::fprintf(stderr, "interrupted before tracing started: nothing was written\n");
     return exit_interrupted;
   }
-  const run_report rep = reduce_run(rec);
+  run_report rep = reduce_run(rec);
+  // The overrides of the spec given on the command line, beside the resolved spec they went
+  // into (which stays a loadable spec). --threads is left out: results never depend on it, and
+  // summary.json is byte-identical for any thread count; timing.json has the threads run.
+  json given = json::object();
+  if (o.photons) given["photons"] = *o.photons;
+  if (o.seed) given["seed"] = *o.seed;
+  rep.summary["command_line"] = given;
   const json& warnings = rep.summary["warnings"];
   for (size_t i = d.warnings.size(); i < warnings.size(); ++i)
     std::fprintf(stderr, "warning: %s\n", warnings[i].get<std::string>().c_str());

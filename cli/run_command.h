@@ -26,4 +26,9 @@ inline constexpr int exit_interrupted = 130;
 
 int run_command(run_options o);
 
+// A count given on the command line, read as the spec reads numbers: 1000000, 1e6 and 2.5e5
+// are the same kind of value; it must be a whole number in [lo, hi]. Throws
+// std::invalid_argument saying what is wrong ("must be an integer, got 1.5").
+uint64_t parse_count(const std::string& text, uint64_t lo, uint64_t hi);
+
 }  // namespace lg

@@ -36,4 +36,5 @@ add_library(lightguide_core
   sources/surface_emitter.cpp
 )
 target_include_directories(lightguide_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lightguide_core PUBLIC embree Eigen3::Eigen TBB::tbb PRIVATE OpenEXR::OpenEXR)
+find_package(PNG REQUIRED)  # libpng: the PNG maps and camera images
+target_link_libraries(lightguide_core PUBLIC embree Eigen3::Eigen TBB::tbb PRIVATE OpenEXR::OpenEXR PNG::PNG)

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -418,9 +419,16 @@ void write_mesh_file(const std::string& path, const std::vector<named_mesh>& par
     // Hand-written so that each role becomes its own group, which CGAL's writer cannot do.
     std::ofstream out(path);
     if (!out) throw mesh_io_error(path + ": cannot open for writing");
-    out.precision(9);
+    // The shortest text that reads back as the very double stored: nothing lost (9 digits
+    // moved vertices) and no noise digits (17 digits print 0.1 as 0.10000000000000001).
+    const auto number = [](double v) {
+      char buf[32];
+      const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+      return std::string(buf, end);
+    };
     for (const auto& part : parts)
-      for (const vec3& p : part.mesh->positions) out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+      for (const vec3& p : part.mesh->positions)
+        out << "v " << number(p.x()) << ' ' << number(p.y()) << ' ' << number(p.z()) << '\n';
     size_t base = 1;  // OBJ indices start at 1
     for (const auto& part : parts) {
       const triangle_mesh& m = *part.mesh;

@@ -8,8 +8,12 @@
 //     absorbing (bool, true): true stops photons; false is a virtual plane that counts and
 //     lets them pass. Counts photons arriving at its front side. Cells are reported in the
 //     detector's own frame: x along up x normal, y along up, origin at the centre.
-//     uniformity_roi_mm ([x_min, y_min, x_max, y_max], mm, whole grid): uniformity metrics
-//     over the cells whose centres lie inside (at least one must);
+//     uniformity_roi_mm (mm, whole grid): the region the uniformity metrics cover, in the
+//     detector frame: a rectangle [x_min, y_min, x_max, y_max], a circle {"circle": {"center":
+//     [x, y], "radius": r}} or a simple polygon {"polygon": [[x, y], ...]} (>= 3 vertices,
+//     either orientation, no edge touching another but its neighbours at their shared vertex).
+//     At least one cell centre must lie inside. Cells count by their area share inside, see
+//     analysis/uniformity.h;
 //     uniformity_targets ({metric: number >= 0}, none): pass thresholds for min_over_max,
 //     min_over_mean, nine_point, thirteen_point (value >= target) and cv (value <= target);
 //     see analysis/uniformity.h.
@@ -35,6 +39,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "lightguide/spec_build.h"
 
@@ -49,19 +54,31 @@ constexpr double min_angle_deg = 1e-3;
 
 // Names every run writes beside the detectors' files (analysis/results.cpp, cli/), and the
 // compare folder's records, which the output folder checks look for.
-constexpr const char* fixed_output_names[] = {"summary.json", "report.html",    "timing.json",
-                                              "checkpoint.lgck", "spec.json", "comparison.csv"};
+constexpr const char* fixed_output_names[] = {"summary.json",    "report.html", "timing.json",
+                                              "checkpoint.lgck", "spec.json",   "comparison.csv",
+                                              "comparison.csv.json"};
 
-enum class output_kind { irradiance, camera, meter };
+enum class output_kind { irradiance, cylinder, camera, meter };
 
 // The files an id writes into the results folder, as analysis/results.cpp write_results names
 // them (temporaries start with '.', which no id does); a meter writes none (its reading is in
 // summary.json).
 std::vector<std::string> output_names(const std::string& id, output_kind kind) {
-  if (kind == output_kind::irradiance)
-    return {id + ".csv", id + "_profile.csv", id + "_grid.csv", id + ".exr"};
-  if (kind == output_kind::camera) return {id + ".csv", id + ".exr", id + ".png"};
-  return {};
+  std::vector<std::string> csv;
+  if (kind == output_kind::irradiance || kind == output_kind::cylinder)
+    csv = {id + ".csv", id + "_profile.csv", id + "_grid.csv"};
+  if (kind == output_kind::cylinder) csv.push_back(id + "_axial.csv");
+  if (kind == output_kind::camera) csv = {id + ".csv"};
+  std::vector<std::string> out;
+  for (const std::string& c : csv) {
+    out.push_back(c);
+    out.push_back(c + ".json");  // the CSV's sidecar
+  }
+  if (kind != output_kind::meter) {
+    out.push_back(id + ".exr");
+    out.push_back(id + ".png");
+  }
+  return out;
 }
 
 std::string folded(std::string s) {
@@ -92,7 +109,8 @@ std::string read_output_id(const spec_node& entry, build_state& st, output_kind 
   std::vector<std::pair<std::string, std::string>> taken;  // folded file name, who writes it
   for (const char* n : fixed_output_names) taken.push_back({n, "the run itself"});
   for (const auto& d : st.scn.detectors())
-    for (const auto& n : output_names(d.id, output_kind::irradiance))
+    for (const auto& n : output_names(d.id, d.shape == detector_shape::cylinder ? output_kind::cylinder
+                                                                                 : output_kind::irradiance))
       taken.push_back({folded(n), "detector '" + d.id + "'"});
   for (const auto& c : st.scn.cameras()) {
     const output_kind k = c.kind == camera_kind::meter ? output_kind::meter : output_kind::camera;
@@ -146,6 +164,115 @@ void read_meter(const spec_node& entry, build_state& st) {
 constexpr const char* uniformity_metrics[] = {"min_over_max", "min_over_mean", "cv", "nine_point",
                                               "thirteen_point"};
 
+// A point [x, y] of a region of interest: finite numbers within the coordinate range.
+std::array<double, 2> roi_point(const spec_node& n) {
+  const json& v = n.value();
+  if (!v.is_array() || v.size() != 2) n.fail("must be [x, y] in mm, got " + json_type_name(v));
+  std::array<double, 2> p;
+  for (size_t i = 0; i < 2; ++i) {
+    if (!v[i].is_number() || !std::isfinite(v[i].get<double>()) ||
+        std::abs(v[i].get<double>()) > max_length_mm)
+      n.element(i).fail("must be a finite number within +-" + std::to_string(int64_t(max_length_mm)) +
+                        " mm");
+    p[i] = v[i].get<double>();
+  }
+  return p;
+}
+
+using point2 = std::array<double, 2>;
+double cross(const point2& o, const point2& a, const point2& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+// Whether closed segments pq and rs share a point (touching and collinear overlap included).
+bool segments_meet(const point2& p, const point2& q, const point2& r, const point2& s) {
+  const double d1 = cross(r, s, p), d2 = cross(r, s, q), d3 = cross(p, q, r), d4 = cross(p, q, s);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+    return true;
+  const auto on = [](const point2& a, const point2& b, const point2& c, double d) {  // c on ab
+    return d == 0.0 && std::min(a[0], b[0]) <= c[0] && c[0] <= std::max(a[0], b[0]) &&
+           std::min(a[1], b[1]) <= c[1] && c[1] <= std::max(a[1], b[1]);
+  };
+  return on(r, s, p, d1) || on(r, s, q, d2) || on(p, q, r, d3) || on(p, q, s, d4);
+}
+
+// uniformity_roi_mm: a rectangle, circle or simple polygon (analysis/uniformity.h computes the
+// cells' shares); inside() tells whether a point of the detector frame lies in it.
+void read_roi(const spec_node& r, const irradiance_detector& d) {
+  const json& v = r.value();
+  std::function<bool(double, double)> inside;
+  const char* forms = "must be [x_min, y_min, x_max, y_max], {\"circle\": {\"center\": [x, y], "
+                      "\"radius\": r}} or {\"polygon\": [[x, y], ...]} in mm";
+  if (v.is_array()) {
+    if (v.size() != 4) r.fail(std::string(forms) + ", got an array of " + std::to_string(v.size()));
+    std::array<double, 4> b;
+    for (size_t i = 0; i < 4; ++i) {
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
+        r.element(i).fail("must be a finite number");
+      b[i] = v[i].get<double>();
+    }
+    if (!(b[0] < b[2]) || !(b[1] < b[3])) r.fail("needs x_min < x_max and y_min < y_max");
+    inside = [b](double x, double y) { return x >= b[0] && x <= b[2] && y >= b[1] && y <= b[3]; };
+  } else if (v.is_object()) {
+    const bool circle = r.has("circle"), polygon = r.has("polygon");
+    if (circle == polygon)
+      r.fail(std::string(forms) + (circle ? ": give a circle or a polygon, not both" : ""));
+    if (circle) {
+      const spec_node c = r.child("circle");
+      c.require_object();
+      const point2 o = roi_point(c.child("center"));
+      const double radius = c.length("radius");
+      inside = [o, radius](double x, double y) {
+        return (x - o[0]) * (x - o[0]) + (y - o[1]) * (y - o[1]) <= radius * radius;
+      };
+    } else {
+      const spec_node p = r.child("polygon");
+      if (!p.is_array() || p.size() < 3)
+        p.fail("must be an array of >= 3 vertices [x, y], got " +
+               (p.is_array() ? "an array of " + std::to_string(p.size()) : json_type_name(p.value())));
+      std::vector<point2> q;
+      for (size_t i = 0; i < p.size(); ++i) q.push_back(roi_point(p.element(i)));
+      const size_t n = q.size();
+      // Edge faults at a vertex first, so the message names the vertex rather than a crossing.
+      for (size_t i = 0; i < n; ++i)
+        if (q[i] == q[(i + 1) % n]) p.element((i + 1) % n).fail("repeats the vertex before it");
+      for (size_t i = 0; i < n; ++i) {
+        const point2 &a = q[i], &b = q[(i + 1) % n], &c = q[(i + 2) % n];
+        // Neighbouring edges meet only at their shared vertex: not folding back onto each other.
+        if (cross(a, b, c) == 0.0 &&
+            (b[0] - a[0]) * (c[0] - b[0]) + (b[1] - a[1]) * (c[1] - b[1]) < 0.0)
+          p.element((i + 1) % n).fail("folds the polygon back along its edge (not simple)");
+      }
+      for (size_t i = 0; i < n; ++i) {
+        const point2 &a = q[i], &b = q[(i + 1) % n];
+        for (size_t j = i + 2; j < n; ++j) {
+          if ((j + 1) % n == i) continue;  // the edge before i: neighbours
+          if (segments_meet(a, b, q[j], q[(j + 1) % n]))
+            p.fail("is not simple: edge " + std::to_string(i) + " (vertices " + std::to_string(i) +
+                   ", " + std::to_string((i + 1) % n) + ") meets edge " + std::to_string(j) +
+                   " (vertices " + std::to_string(j) + ", " + std::to_string((j + 1) % n) + ")");
+        }
+      }
+      double area = 0.0;
+      for (size_t i = 0; i < n; ++i) area += cross({0.0, 0.0}, q[i], q[(i + 1) % n]);
+      if (area == 0.0) p.fail("encloses no area");
+      inside = [q](double x, double y) {  // even-odd crossings of a ray towards +x
+        bool in = false;
+        for (size_t i = 0, j = q.size() - 1; i < q.size(); j = i++)
+          if ((q[i][1] > y) != (q[j][1] > y) &&
+              x < q[j][0] + (y - q[j][1]) * (q[i][0] - q[j][0]) / (q[i][1] - q[j][1]))
+            in = !in;
+        return in;
+      };
+    }
+  } else {
+    r.fail(std::string(forms) + ", got " + json_type_name(v));
+  }
+  bool any = false;
+  for (int iy = 0; iy < d.ny && !any; ++iy)
+    for (int ix = 0; ix < d.nx && !any; ++ix) any = inside(d.cell_x(ix), d.cell_y(iy));
+  if (!any) r.fail("contains no cell centre of the detector");
+}
+
 void read_uniformity_keys(const spec_node& entry, const irradiance_detector& d) {
   if (entry.has("uniformity_targets")) {
     const spec_node t = entry.child("uniformity_targets");
@@ -161,22 +288,8 @@ void read_uniformity_keys(const spec_node& entry, const irradiance_detector& d) 
     if (t.member_names().empty()) entry.record("uniformity_targets", json::object());
   }
   if (entry.has("uniformity_roi_mm")) {
-    const spec_node r = entry.child("uniformity_roi_mm");
-    const json& v = r.value();
-    if (!v.is_array() || v.size() != 4)
-      r.fail("must be [x_min, y_min, x_max, y_max] in mm, got " + json_type_name(v));
-    std::array<double, 4> b;
-    for (size_t i = 0; i < 4; ++i) {
-      if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
-        r.element(i).fail("must be a finite number");
-      b[i] = v[i].get<double>();
-    }
-    if (!(b[0] < b[2]) || !(b[1] < b[3])) r.fail("needs x_min < x_max and y_min < y_max");
-    bool cx = false, cy = false;
-    for (int ix = 0; ix < d.nx; ++ix) cx = cx || (d.cell_x(ix) >= b[0] && d.cell_x(ix) <= b[2]);
-    for (int iy = 0; iy < d.ny; ++iy) cy = cy || (d.cell_y(iy) >= b[1] && d.cell_y(iy) <= b[3]);
-    if (!cx || !cy) r.fail("contains no cell centre of the detector");
-    entry.record("uniformity_roi_mm", v);
+    read_roi(entry.child("uniformity_roi_mm"), d);
+    entry.record("uniformity_roi_mm", entry.value()["uniformity_roi_mm"]);
   }
 }
 
@@ -192,7 +305,7 @@ void read_detector_entry(const spec_node& entry, build_state& st) {
                                "' (valid: irradiance_plane, cylinder_surface, luminance_camera, "
                                "luminance_meter)");
   irradiance_detector d;
-  d.id = read_output_id(entry, st, output_kind::irradiance);
+  d.id = read_output_id(entry, st, type == "cylinder_surface" ? output_kind::cylinder : output_kind::irradiance);
   if (type == "cylinder_surface") {
     d.shape = detector_shape::cylinder;
     const vec3 base = entry.point("base");

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <set>
 
 namespace lg {
@@ -20,16 +21,63 @@ json::json_pointer checked_pointer(const spec_node& at, const std::string& ptr) 
   return p;
 }
 
-std::string value_label(const json& v) {
+// A value in a folder name: only [A-Za-z0-9.+-] (a shell takes it without quoting), other
+// characters as '_'. Numbers with `digits` significant digits.
+std::string value_label(const json& v, int digits = 6) {
   if (v.is_number()) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v.get<double>());
     return buf;
   }
   std::string s = v.is_string() ? v.get<std::string>() : v.dump();
   for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-') c = '_';
+    if (!(std::isalnum(static_cast<unsigned char>(c)) && static_cast<unsigned char>(c) < 128) &&
+        c != '.' && c != '-')
+      c = '_';
   return s;
+}
+
+// A from/to/steps point: from + (to - from) i / (steps - 1) picks up rounding noise (0.1 to 0.9
+// in 9 steps gives 0.30000000000000004); rounding to 15 significant digits (the most any
+// decimal keeps through a double and back) drops it, moving the value by less than that
+// arithmetic's own error. The ends are the spec's values as given; a whole-number point is
+// an integer, so integer keys can be swept too.
+json sweep_point(const json& from_given, const json& to_given, int64_t i, int64_t steps) {
+  if (i == 0) return from_given;
+  if (i == steps - 1) return to_given;
+  const double from = from_given.get<double>(), to = to_given.get<double>();
+  const double v = from + (to - from) * double(i) / double(steps - 1);
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  const double clean = std::strtod(buf, nullptr);
+  if (clean == std::trunc(clean) && std::abs(clean) < 9.0e15) return int64_t(clean);
+  return clean;
+}
+
+// Labels for an axis's values, distinct for distinct values: the fewest significant digits
+// (at least 6) that tell its numbers apart; values that still share a label (strings that
+// differ only in replaced characters) get their 1-based position appended, so a name depends
+// only on the spec.
+std::vector<std::string> axis_labels(const std::vector<json>& values) {
+  std::vector<std::string> labels;
+  for (int digits = 6; digits <= 17; ++digits) {
+    labels.clear();
+    for (const json& v : values) labels.push_back(value_label(v, digits));
+    bool clash = false;
+    for (size_t a = 0; a < values.size() && !clash; ++a)
+      for (size_t b = a + 1; b < values.size() && !clash; ++b)
+        clash = values[a].is_number() && values[b].is_number() && labels[a] == labels[b] &&
+                values[a] != values[b];
+    if (!clash) break;
+  }
+  std::vector<std::string> out = labels;
+  for (size_t a = 0; a < values.size(); ++a)
+    for (size_t b = 0; b < values.size(); ++b)
+      if (a != b && labels[a] == labels[b] && values[a] != values[b]) {
+        out[a] += "-" + std::to_string(a + 1);
+        break;
+      }
+  return out;
 }
 
 struct sweep_axis {
@@ -50,9 +98,12 @@ sweep_axis read_sweep(const spec_node& s) {
     for (size_t i = 0; i < v.size(); ++i) a.values.push_back(v.value()[i]);
     s.record("values", v.value());
   } else {
-    const double from = s.number("from"), to = s.number("to");
+    // Checked as numbers here; the points start from the values as the spec gives them.
+    s.number("from");
+    s.number("to");
     const int64_t steps = s.integer_in("steps", std::nullopt, 2, 10000);
-    for (int64_t i = 0; i < steps; ++i) a.values.push_back(from + (to - from) * double(i) / double(steps - 1));
+    for (int64_t i = 0; i < steps; ++i)
+      a.values.push_back(sweep_point(s.value()["from"], s.value()["to"], i, steps));
   }
   return a;
 }
@@ -110,6 +161,8 @@ std::vector<variant> read_variants(const spec_node& root) {
       total *= a.values.size();  // at most 10000 x 10000: checked before it could overflow
       if (total > 10000) s.fail("makes more than 10000 variants");
     }
+    std::vector<std::vector<std::string>> labels;
+    for (const auto& a : axes) labels.push_back(axis_labels(a.values));
     for (size_t k = 0; k < total; ++k) {
       variant v;
       size_t rest = k;
@@ -122,7 +175,7 @@ std::vector<variant> read_variants(const spec_node& root) {
         const std::string& p = axes[a].pointer;
         const std::string last = p.substr(p.rfind('/') + 1);
         if (!v.name.empty()) v.name += "_";
-        v.name += value_label(json(last)) + "=" + value_label(axes[a].values[idx[a]]);
+        v.name += value_label(json(last)) + "=" + labels[a][idx[a]];
         v.set.push_back({p, axes[a].values[idx[a]]});
       }
       if (!names.insert(v.name).second) s.fail("sweep point '" + v.name + "' is named twice");

@@ -5,8 +5,10 @@
 //        or  a list of those: several sweeps make a grid (every combination).
 // Every pointer must exist in the spec (a spec_error names it). Variant names must be unique,
 // non-empty and made of [A-Za-z0-9._-] (they become directory names); a sweep point is named
-// from its last pointer tokens and values, e.g. "reflectance=0.95". The base spec itself is
-// always the first variant, "base".
+// from its last pointer tokens and values, e.g. "reflectance=0.95", with only [A-Za-z0-9.=+_-]
+// (no shell quoting needed) and distinct for distinct values (axis_labels in variants.cpp). A
+// from/to/steps point is the spec's end value as given or, between them, exact to 15 digits
+// (no 0.30000000000000004). The base spec itself is always the first variant, "base".
 #pragma once
 
 #include <string>

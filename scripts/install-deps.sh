@@ -5,6 +5,7 @@ packages=(cmake g++ make libembree-dev libcgal-dev libeigen3-dev nlohmann-json3-
           libopenexr-dev libtbb-dev libgtest-dev libgmock-dev libcli11-dev libbenchmark-dev
           clang libclang-rt-14-dev  # libFuzzer targets (fuzz/)
           zlib1g-dev chromium       # headless rendering test of the HTML reports
+          libpng-dev                # PNG maps of detectors and cameras
           time)  # time: /usr/bin/time -v for scripts/scale-check.sh
 missing=()
 for p in "${packages[@]}"; do

@@ -5,6 +5,7 @@ add_executable(analysis_tests
   detector_stats_test.cpp
   zero_work_test.cpp
   undefined_values_test.cpp
+  report_maps_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/core/stats.cpp
 )
 target_include_directories(analysis_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -55,7 +55,7 @@ TEST(undefined_values, csv_numbers_are_never_nan_or_inf) {
   m.x_name = "x";
   m.y_name = "y";
   m.cells = {{2.0, nan}};
-  const std::string csv = profile_csv(grid_profiles(m), {});
+  const std::string csv = profile_csv(grid_profiles(m));
   EXPECT_NE(csv.find("x,0,2,undefined,2,undefined\n"), std::string::npos) << csv;
   EXPECT_EQ(csv.find(",nan"), std::string::npos) << csv;  // ("illuminance" holds "nan")
 }

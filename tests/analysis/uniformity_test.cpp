@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -65,17 +66,20 @@ TEST(uniformity_metrics, region_of_interest) {
   d.ny = 5;  // cell centres x = -45, -35, ..., 45; y = -20, ..., 20
   const cell_range r = roi_cells(d, -30, -10, 10, 10);
   EXPECT_EQ(r.ix0, 2);
-  EXPECT_EQ(r.ix1, 6);  // centres -25, -15, -5, 5
+  EXPECT_EQ(r.ix1, 6);  // cells -30..-20 to 0..10, wholly inside
   EXPECT_EQ(r.iy0, 1);
-  EXPECT_EQ(r.iy1, 4);  // -10, 0, 10 (boundaries inclusive)
-  EXPECT_EQ(roi_cells(d, 46, -10, 49, 10).nx(), 0);
-  // Only ROI cells count: a dark cell outside it changes nothing.
+  EXPECT_EQ(r.iy1, 4);  // -15..-5 and 5..15 half inside, -5..5 wholly
+  EXPECT_EQ(r.share_of(2, 1), 0.5);
+  EXPECT_EQ(r.share_of(3, 2), 1.0);
+  EXPECT_EQ(roi_cells(d, 50, -10, 60, 10).nx(), 0);  // beyond the grid
+  // Only ROI cells count: a dark cell outside it changes nothing. The mean weighs the half
+  // rows by 1/2: (4 * 8 + (8 - 4)) / 8 over the weight 4 (0.5 + 1 + 0.5) = 8.
   std::vector<double> v(50, 4.0);
   v[0] = 0.0;
   v[2 * 10 + 3] = 8.0;
   const auto m = uniformity_metrics(v, 10, r);
   EXPECT_DOUBLE_EQ(m[0], 0.5);
-  EXPECT_DOUBLE_EQ(m[1], 4.0 / ((11 * 4.0 + 8) / 12));
+  EXPECT_DOUBLE_EQ(m[1], 4.0 / (36.0 / 8));
 }
 
 TEST(uniformity_metrics, point_sets_match_integer_arithmetic_on_every_grid_up_to_64) {
@@ -87,7 +91,7 @@ TEST(uniformity_metrics, point_sets_match_integer_arithmetic_on_every_grid_up_to
   for (int nx = 1; nx <= 64; ++nx)
     for (int ny = 1; ny <= 64; ++ny) {
       const int ix0 = nx % 5, iy0 = ny % 3;  // a region of interest away from the grid origin
-      const cell_range roi{ix0, iy0, ix0 + nx, iy0 + ny};
+      const cell_range roi{ix0, iy0, ix0 + nx, iy0 + ny, {}, {}};
       const auto p = uniformity_points(roi);
       int k = 0;
       for (int fy : {1, 3, 5})
@@ -125,24 +129,25 @@ TEST(uniformity_metrics, point_sets_match_integer_arithmetic_on_every_grid_up_to
   }
 }
 
-TEST(uniformity_metrics, region_of_interest_includes_cells_centred_on_its_edges) {
+TEST(uniformity_metrics, region_of_interest_edges_through_cell_centres_halve_those_cells) {
   irradiance_detector d;
   d.width = 100;
   d.height = 50;
   d.nx = 10;
   d.ny = 5;  // cell centres x = -45, -35, ..., 45; y = -20, ..., 20 (exact in binary)
   cell_range r = roi_cells(d, -25, -20, 25, 20);  // every edge on a row or column of centres
-  EXPECT_EQ(r.ix0, 2);  // -25
-  EXPECT_EQ(r.ix1, 8);  // 25 (inclusive)
+  EXPECT_EQ(r.ix0, 2);  // -30..-20, half inside
+  EXPECT_EQ(r.ix1, 8);  // 20..30, half inside
   EXPECT_EQ(r.iy0, 0);
   EXPECT_EQ(r.iy1, 5);
-  r = roi_cells(d, 15, -20, 15, 20);  // a zero-width ROI through one column of centres
-  EXPECT_EQ(r.ix0, 6);
-  EXPECT_EQ(r.ix1, 7);
-  r = roi_cells(d, -45, 0, 45, 0);
-  EXPECT_EQ(r.nx(), 10);
-  EXPECT_EQ(r.iy0, 2);
-  EXPECT_EQ(r.iy1, 3);
+  EXPECT_EQ(r.share_of(2, 2), 0.5);  // half cells count for the min-based metrics
+  EXPECT_TRUE(r.counts(2, 2));
+  EXPECT_EQ(r.share_of(2, 0), 0.25);  // a quarter: the corner cell does not
+  EXPECT_FALSE(r.counts(2, 0));
+  EXPECT_EQ(r.share_of(4, 2), 1.0);
+  // A zero-width rectangle covers no area, so no cell.
+  r = roi_cells(d, 15, -20, 15, 20);
+  EXPECT_EQ(r.nx(), 0);
 }
 
 // Per-batch counts of a grid whose cell k holds total[k] photons, spread over the batches.
@@ -164,7 +169,11 @@ TEST(uniformity_batches, warns_when_the_dimmest_roi_cell_holds_under_25_photons)
     total[5] = dim;  // inside the 2 x 2 ROI of a 4 x 4 grid
     total[0] = 3;    // outside it: never counts
     const auto u = uniformity_from_batches(spread_counts(total, 16), 4, bp, {1, 1, 3, 3});
-    if (dim < 25) {
+    if (dim == 0) {
+      // Lit neighbours at 1000 photons: an empty cell is outside the light, not short of photons.
+      EXPECT_NE(u.warning.find("outside the light"), std::string::npos) << u.warning;
+      EXPECT_EQ(u.warning.find("trace more photons"), std::string::npos) << u.warning;
+    } else if (dim < 25) {
       EXPECT_NE(u.warning.find("the dimmest cell holds " + std::to_string(dim) + " photons (< 25)"),
                 std::string::npos) << dim << ": '" << u.warning << "'";
     } else {
@@ -459,6 +468,177 @@ TEST(uniformity_cells, bootstrap_errors_are_calibrated_against_the_spread_over_r
       expect_ratio_in(c.metric[i], 0.9, 1.1, test::z_bound(checks),
                       std::string(g.name) + " " + uniformity_metric_names[i]);
   }
+}
+
+
+// Rounding bound of a clipped area: each of the 4 corner terms of the circle formula (or each
+// shoelace term of a clipped polygon) is a handful of correctly rounded operations on numbers
+// up to `scale` (r^2, or the cell area), so 8 ulps per term, relative to the cell area.
+double area_tolerance(int terms, double scale, double cell_area) {
+  return terms * 8 * std::numeric_limits<double>::epsilon() * scale / cell_area;
+}
+
+TEST(roi_share, circle_against_closed_forms) {
+  // A quarter disc: the unit circle about the cell's corner.
+  EXPECT_NEAR(roi_share(roi_circle(0, 0, 1), 0, 0, 1, 1), pi / 4, area_tolerance(4, 1, 1));
+  // Radius 1 < r < sqrt 2 about the corner of the unit cell: two triangles (0,0),(1,0),(1,s)
+  // and (0,0),(s,1),(0,1) of area s / 2 each, s = sqrt(r^2 - 1), and the sector between
+  // them, angle pi/2 - 2 atan(s): s + r^2 (pi/4 - atan s).
+  for (double r : {1.05, 1.2, 1.4}) {
+    const double t = std::sqrt(r * r - 1);
+    EXPECT_NEAR(roi_share(roi_circle(0, 0, r), 0, 0, 1, 1), t + r * r * (pi / 4 - std::atan(t)),
+                area_tolerance(4, r * r, 1)) << r;
+  }
+  // A circular segment: radius 2 about (1, -1) above the chord 1 mm from its centre, on an
+  // 8 x 2 cell spanning the segment: r^2 acos(d / r) - d sqrt(r^2 - d^2) = 4 pi / 3 - sqrt 3.
+  EXPECT_NEAR(roi_share(roi_circle(1, -1, 2), -3, 0, 5, 2) * 16, 4 * pi / 3 - std::sqrt(3.0),
+              16 * area_tolerance(4, 4, 16));
+  // A circle wholly inside the cell: its whole area; a cell wholly inside: 1; apart: 0.
+  EXPECT_NEAR(roi_share(roi_circle(0.5, 0.5, 0.3), 0, 0, 1, 1), pi * 0.09, area_tolerance(4, 0.09, 1));
+  EXPECT_EQ(roi_share(roi_circle(0, 0, 10), 1, 1, 2, 2), 1.0);
+  EXPECT_EQ(roi_share(roi_circle(0, 0, 1), 0.8, 0.8, 2, 2), 0.0);  // (0.8, 0.8) lies 1.13 out
+}
+
+TEST(roi_share, polygons_against_closed_forms_in_either_orientation) {
+  const auto both = [](std::vector<std::array<double, 2>> v, double x0, double y0, double x1,
+                       double y1, double want, const char* what) {
+    const double tol = area_tolerance(int(v.size()) + 4, 1, 1);
+    EXPECT_NEAR(roi_share(roi_polygon(v), x0, y0, x1, y1), want, tol) << what << " ccw";
+    std::reverse(v.begin(), v.end());
+    EXPECT_NEAR(roi_share(roi_polygon(v), x0, y0, x1, y1), want, tol) << what << " cw";
+  };
+  // The triangle x, y >= 0, x + y <= 2 on the cell [0.5, 1.5] x [0, 1]: height 1 up to x = 1,
+  // then 2 - x: 0.5 + integral of (2 - x) over [1, 1.5] = 0.5 + 0.375.
+  both({{0, 0}, {2, 0}, {0, 2}}, 0.5, 0, 1.5, 1, 0.875, "triangle");
+  // The unit triangle's diagonal through the unit cell: half of it.
+  both({{0, 0}, {1, 0}, {0, 1}}, 0, 0, 1, 1, 0.5, "half cell");
+  // A concave L: [0,2] x [0,1] and [0,1] x [1,2]; on [0.5,1.5]^2 it covers 0.5 + 0.25.
+  both({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, 0.5, 0.5, 1.5, 1.5, 0.75, "L");
+  // Its notch alone: none.
+  both({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, 1.2, 1.2, 1.8, 1.8, 0.0, "notch");
+  // A triangle inside the cell: its own area 1/2 * 0.4 * 0.3 over the cell's 1.
+  both({{0.2, 0.2}, {0.6, 0.2}, {0.2, 0.5}}, 0, 0, 1, 1, 0.06, "inside");
+}
+
+TEST(roi_cells, a_square_polygon_is_the_rectangle_form) {
+  irradiance_detector d;
+  d.width = 90;
+  d.height = 60;
+  d.nx = 18;
+  d.ny = 10;  // 5 x 6 mm cells; the square's edges cut cells at arbitrary shares
+  const double x0 = -13.3, y0 = -7.1, x1 = 22.9, y1 = 17.4;
+  const cell_range rect = roi_cells(d, x0, y0, x1, y1);
+  for (bool ccw : {true, false}) {
+    std::vector<std::array<double, 2>> v = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    if (!ccw) std::reverse(v.begin(), v.end());
+    const cell_range poly = roi_cells(d, roi_polygon(v));
+    ASSERT_EQ((std::array<int, 4>{poly.ix0, poly.iy0, poly.ix1, poly.iy1}),
+              (std::array<int, 4>{rect.ix0, rect.iy0, rect.ix1, rect.iy1}));
+    ASSERT_EQ(poly.share.size(), rect.share.size());
+    for (size_t k = 0; k < rect.share.size(); ++k)
+      EXPECT_NEAR(poly.share[k], rect.share[k], area_tolerance(8, 1, 1)) << k;
+    EXPECT_EQ(uniformity_points(poly), uniformity_points(rect));
+  }
+  // The rectangle's shares are the products of its overlaps: cell (5, 3) spans x -20..-15
+  // (wholly left of -13.3, share 0) and cell (6, 3) x -15..-10, y -12..-6: 3.3 / 5 * 1.1 / 6
+  // (overlaps are differences of coordinates up to 45 and 30 mm, over 5 and 6 mm cells).
+  EXPECT_EQ(rect.ix0, 6);
+  EXPECT_EQ(rect.iy0, 3);
+  EXPECT_NEAR(rect.share_of(6, 3), 3.3 / 5 * 1.1 / 6, area_tolerance(2, 45.0 * 30.0, 30.0));
+  // Points at the fractions of the box: the centre (4.8, 5.15) lies in cell (9, 5) of 5 x 6 mm
+  // cells counted from (-45, -30): x index floor(49.8 / 5) = 9, y floor(35.15 / 6) = 5.
+  EXPECT_EQ(uniformity_points(rect)[4], (std::array<int, 2>{9, 5}));
+}
+
+TEST(roi_cells, circle_shares_add_up_to_its_area_and_points_fall_inside) {
+  irradiance_detector d;
+  d.width = 24;
+  d.height = 24;
+  d.nx = 12;
+  d.ny = 12;  // 2 mm cells
+  const double r = 7.3;
+  const cell_range c = roi_cells(d, roi_circle(1.1, -0.7, r));
+  double area = 0.0;
+  for (double s : c.share) area += 4.0 * s;
+  EXPECT_NEAR(area, pi * r * r, area_tolerance(4 * int(c.share.size()), r * r, 1));
+  // Every sample cell counts (at least half inside), though the 13-point set's near-corner
+  // points (1/12 of the box from its corners, 5/6 r from the centre along each axis, so
+  // 1.18 r away) lie outside the circle; the centre point takes the cell holding the centre.
+  const auto pts = uniformity_points(c);
+  for (const auto& p : pts) EXPECT_TRUE(c.counts(p[0], p[1])) << p[0] << ", " << p[1];
+  EXPECT_EQ(pts[4], (std::array<int, 2>{6, 5}));  // (1.1 + 12) / 2, (-0.7 + 12) / 2
+  // A near-corner point is clipped to the counted cell nearest it, on the circle's side.
+  EXPECT_LT(pts[9][0], 6);
+  EXPECT_LT(pts[9][1], 5);
+}
+
+TEST(uniformity_metrics, weights_by_share_against_hand_computed_values) {
+  // Four 1 mm cells in a row over x -2..2; the ROI -1.25..1.25 holds them by 1/4, 1, 1, 1/4.
+  irradiance_detector d;
+  d.width = 4;
+  d.height = 1;
+  d.nx = 4;
+  d.ny = 1;
+  const cell_range r = roi_cells(d, -1.25, -0.5, 1.25, 0.5);
+  ASSERT_EQ(r.share, (std::vector<double>{0.25, 1, 1, 0.25}));
+  const std::vector<double> v = {1, 2, 4, 8};
+  const auto m = uniformity_metrics(v, 4, r);
+  // min / max over the counted cells 2 and 4 only; weighted mean (0.25 + 2 + 4 + 2) / 2.5 =
+  // 3.3; weighted variance (0.25 * 2.3^2 + 1.3^2 + 0.7^2 + 0.25 * 4.7^2) / 2.5 = 3.61.
+  EXPECT_DOUBLE_EQ(m[0], 0.5);
+  EXPECT_DOUBLE_EQ(m[1], 2 / 3.3);
+  // The variance is 14.5 - 10.89, each to a few ulps of 14.5; cv = sigma / mu moves by that
+  // over 2 sigma mu.
+  EXPECT_NEAR(m[2], 1.9 / 3.3, 8 * 14.5 * std::numeric_limits<double>::epsilon() / (2 * 1.9 * 3.3));
+  // Points at x = -1.25 + 2.5 f: 1/12 (x = -1.04) falls in the quarter cell 1 and moves to
+  // cell 2 next to it, 11/12 likewise to cell 3; 1/6, 1/2 (on an edge: the cell above) and 5/6
+  // fall in cells 2, 3, 3. So the point sets see 2 and 4, never the outer cells' 1 and 8.
+  EXPECT_DOUBLE_EQ(m[3], 0.5);
+  EXPECT_DOUBLE_EQ(m[4], 0.5);
+  // No cell at least half inside: the min-based metrics are undefined, cv still defined.
+  const cell_range thin = roi_cells(d, -1.25, -0.5, -0.75, 0.5);  // 1/4 of two cells
+  const auto t = uniformity_metrics(v, 4, thin);
+  EXPECT_TRUE(std::isnan(t[0]) && std::isnan(t[1]) && std::isnan(t[3]) && std::isnan(t[4]));
+  EXPECT_DOUBLE_EQ(t[2], 0.5 / 1.5);  // values 1, 2 equally weighted: sigma 0.5, mean 1.5
+  uniformity_result u;
+  u.roi = thin;
+  for (int i = 0; i < uniformity_metric_count; ++i) u.metrics[i] = {t[i], 0.0};
+  EXPECT_NE(uniformity_json(u, nullptr)["min_over_max"]["value_reason"].get<std::string>().find(
+                "at least half inside"),
+            std::string::npos);
+}
+
+TEST(uniformity_batches, no_warning_for_cells_outside_a_round_aperture) {
+  // A 10 x 10 grid of 1 mm cells lit at 400 photons a cell inside a circle of radius 4, dark
+  // outside (a round exit on a square detector).
+  irradiance_detector d;
+  d.width = d.height = 10;
+  d.nx = d.ny = 10;
+  const auto lit_counts = [&](uint64_t n) {
+    std::vector<uint64_t> total(100, 0);
+    for (int iy = 0; iy < 10; ++iy)
+      for (int ix = 0; ix < 10; ++ix)
+        if (std::hypot(d.cell_x(ix), d.cell_y(iy)) < 4.5) total[size_t(iy) * 10 + ix] = n;
+    return total;
+  };
+  const std::vector<uint64_t> bp(16, 1000);
+  const cell_range circle = roi_cells(d, roi_circle(0, 0, 4));
+  // Every cell at least half inside the radius 4 circle has its centre within 4.5 of the centre.
+  for (int iy = circle.iy0; iy < circle.iy1; ++iy)
+    for (int ix = circle.ix0; ix < circle.ix1; ++ix)
+      if (circle.counts(ix, iy)) {
+        ASSERT_LT(std::hypot(d.cell_x(ix), d.cell_y(iy)), 4.5);
+      }
+  const auto in = uniformity_from_batches(spread_counts(lit_counts(400), 16), 10, bp, circle);
+  EXPECT_EQ(in.warning, "");
+  EXPECT_GT(in.metrics[0].value, 0.0);  // not 0 +- 0
+  // The whole grid holds the dark corners: a warning, but not to trace more photons.
+  const auto grid = uniformity_from_batches(spread_counts(lit_counts(400), 16), 10, bp, full_grid(10, 10));
+  EXPECT_NE(grid.warning.find("outside the light"), std::string::npos) << grid.warning;
+  EXPECT_EQ(grid.warning.find("trace more photons"), std::string::npos) << grid.warning;
+  // Inside the aperture too few photons: then more photons would help, and it says so.
+  const auto sparse = uniformity_from_batches(spread_counts(lit_counts(10), 16), 10, bp, circle);
+  EXPECT_NE(sparse.warning.find("holds 10 photons (< 25)"), std::string::npos) << sparse.warning;
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
 include(GoogleTest)
 add_executable(cli_tests cli_run.cpp cli_test.cpp mesh_command_test.cpp uniformity_cli_test.cpp
   resume_test.cpp hardening_test.cpp warnings_test.cpp uniformity_seeds_test.cpp golden_test.cpp report_browser_test.cpp outputs_test.cpp
-  compare_hardening_test.cpp hardening_numbers_test.cpp
+  compare_hardening_test.cpp hardening_numbers_test.cpp command_line_test.cpp output_files_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/core/stats.cpp)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 find_package(ZLIB REQUIRED)  # to decode Chromium's PNG screenshots
-target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen ZLIB::ZLIB
+target_link_libraries(cli_tests PRIVATE lightguide_analysis nlohmann_json::nlohmann_json Eigen3::Eigen ZLIB::ZLIB
   OpenEXR::OpenEXR GTest::gtest_main)  # OpenEXR: to read the EXR outputs back
 target_compile_definitions(cli_tests PRIVATE
   LIGHTGUIDE_EXE="$<TARGET_FILE:lightguide>"

@@ -142,7 +142,8 @@ TEST(hardening, results_folder_is_replaced_as_a_whole) {
                      out.string() + " -q");
   ASSERT_EQ(r.code, 0) << r.out;
   const std::set<std::string> want = {".lightguide-files", ".lightguide.lock", "gamma.csv",
-                                      "gamma.exr", "gamma_profile.csv", "notes.txt", "report.html",
+                                      "gamma.csv.json", "gamma.exr", "gamma.png", "gamma_profile.csv",
+                                      "gamma_profile.csv.json", "notes.txt", "report.html",
                                       "summary.json", "timing.json"};
   EXPECT_EQ(names(out), want);
   EXPECT_EQ(read_text(out / "notes.txt"), "mine");
@@ -312,7 +313,7 @@ TEST(hardening, resume_from_another_folder_is_byte_identical) {
   ASSERT_NE(r.out.find("rc=0"), std::string::npos) << r.out;
   EXPECT_EQ(read_text(dir / "whole" / "summary.json"), read_text(dir / "parts" / "summary.json"));
   EXPECT_EQ(read_text(dir / "whole" / "floor.csv"), read_text(dir / "parts" / "floor.csv"));
-  EXPECT_NE(read_text(dir / "parts" / "floor.csv").find("(spec.json)"), std::string::npos);
+  EXPECT_EQ(json::parse(read_text(dir / "parts" / "floor.csv.json"))["run"]["spec_file"], "spec.json");
 }
 
 // Item 8 for `mesh -o FILE`: a link at the target is replaced, not followed; a missing folder

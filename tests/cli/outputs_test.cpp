@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "analysis/color_map.h"
 #include "tests/cli/cli_run.h"
 
 namespace fs = std::filesystem;
@@ -122,8 +123,9 @@ TEST(cli, exr_and_png_hold_the_values_with_the_top_row_up) {
   EXPECT_EQ(lower, 0.0) << "the disc (y 5-25 mm at 99 mm, 0.05-0.25 of the half height up) is "
                            "all in the upper half";
 
-  // PNG: 8-bit grey, the same size; white = the 99th percentile of the positive pixels,
-  // then sRGB: 12.92 x up to 0.0031308, else 1.055 x^(1/2.4) - 0.055 (README).
+  // PNG: 8-bit colour, the same size: viridis from 0 to the 99th percentile of the positive
+  // pixels (README), entry floor(256 v / top) of the table (checked against matplotlib in
+  // tests/analysis/report_maps_test.cpp), brighter pixels the top entry.
   const lg::test::image png = lg::test::decode_png(read_text(dir / "out" / "eye.png"));
   ASSERT_EQ(png.w, 24);
   ASSERT_EQ(png.h, 20);
@@ -132,17 +134,25 @@ TEST(cli, exr_and_png_hold_the_values_with_the_top_row_up) {
     if (v > 0.0f) positive.push_back(v);
   ASSERT_GT(positive.size(), 20u);
   std::sort(positive.begin(), positive.end());
-  const double white = positive[std::min(positive.size() - 1, size_t(0.99 * positive.size()))];
+  const double scale_top = positive[std::min(positive.size() - 1, size_t(0.99 * positive.size()))];
   int mid = 0;
   for (int y = 0; y < 20; ++y)
     for (int x = 0; x < 24; ++x) {
-      const double v = std::clamp(double(img.at(x, y)) / white, 0.0, 1.0);
-      const double g = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
-      EXPECT_NEAR(png.grey(x, y), 255.0 * g, 0.5 + 1e-6) << "pixel " << x << ", " << y << ": " << v;
-      if (v > 0.05 && v < 0.7) ++mid;  // where gamma and linear differ by 30 levels or more
+      const double t = std::clamp(double(img.at(x, y)) / scale_top, 0.0, 1.0);
+      // The EXR holds floats and the PNG was made from doubles: a value on an entry's edge
+      // may land on its neighbour.
+      const int k = std::min(255, int(t * 256.0));
+      const uint32_t got = png.rgba[size_t(y) * png.w + x];
+      bool match = false;
+      for (int e = std::max(0, k - 1); e <= std::min(255, k + 1); ++e) {
+        const lg::rgb8 want = lg::viridis_entry(e);
+        match = match || (int(got >> 24) == int(want[0]) && int((got >> 16) & 255u) == int(want[1]) &&
+                          int((got >> 8) & 255u) == int(want[2]));
+      }
+      EXPECT_TRUE(match) << "pixel " << x << ", " << y << ": t " << t << ", entry " << k;
+      if (t > 0.05 && t < 0.95) ++mid;
     }
-  EXPECT_GE(mid, 3) << "too few mid-grey pixels to see the gamma";
-  EXPECT_EQ(png.grey(0, 19), 0);
+  EXPECT_GE(mid, 3) << "too few pixels inside the scale to see the colour map";
 }
 
 TEST(cli, other_failures_exit_1_and_write_nothing) {

@@ -7,6 +7,10 @@
 // Chromium's own dbus/GPU warnings are ignored; any other ERROR line fails. A deliberately
 // broken page checks that console errors are caught. Without chromium the test fails, unless
 // LIGHTGUIDE_NO_BROWSER=1 is set (then it is skipped).
+// The page geometry is measured in the browser too: a copy of the page with a measuring script
+// appended (the pages themselves have none) is loaded with --dump-dom, and the script's JSON
+// of the laid-out heatmaps (map frame, tick labels and their positions), charts and sections
+// is checked against the spec: aspect ratios within 2 %, mm ticks, colour-bar ticks, sections.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -106,6 +110,100 @@ void expect_not_blank(const image& im, const std::string& what) {
   EXPECT_GT(double(ink) / im.rgba.size(), 0.02) << what << ": share of non-white pixels";
 }
 
+
+// Layout facts of a page as Chromium lays it out (window 1200 px wide).
+const char* measure_script = R"js(
+<script>
+const box = e => { const r = e.getBoundingClientRect(); return {x: r.x, y: r.y, w: r.width, h: r.height}; };
+const ticks = (f, c) => Array.from(f.querySelectorAll('.' + c)).map(t => Object.assign(box(t), {text: t.textContent}));
+const out = {heatmaps: [], lines: [], sections: [], bars: []};
+document.querySelectorAll('figure.heatmap').forEach(f => out.heatmaps.push({
+  title: f.querySelector('figcaption').textContent, frame: box(f.querySelector('.map-frame')),
+  xt: ticks(f, 'x-tick'), yt: ticks(f, 'y-tick'), bt: ticks(f, 'bar-tick'),
+  labels: Array.from(f.querySelectorAll('.x-label,.y-label,.bar-unit')).map(t => t.textContent),
+  outlines: f.querySelectorAll('.outline').length,
+  note: (f.querySelector('.orientation') || {textContent: ''}).textContent}));
+document.querySelectorAll('figure.line-chart').forEach(f => out.lines.push({
+  title: f.querySelector('figcaption').textContent, svg: box(f.querySelector('svg')),
+  xt: ticks(f, 'x-tick'), error_bars: f.querySelectorAll('.error-bar').length,
+  markers: Array.from(f.querySelectorAll('circle')).map(c => box(c).x + box(c).w / 2),
+  legend: Array.from(f.querySelectorAll('.legend')).map(box)}));
+document.querySelectorAll('figure.bar-chart g.bar').forEach(g => out.bars.push({
+  svg: box(g.ownerSVGElement), label: Object.assign(box(g.querySelector('.bar-label')),
+  {text: g.querySelector('.bar-label').textContent}), value: box(g.querySelector('.bar-value')),
+  error: g.querySelector('.error-bar') ? box(g.querySelector('.error-bar')) : null}));
+document.querySelectorAll('h2').forEach(h => { const n = h.nextElementSibling;
+  out.sections.push({id: h.id, text: h.textContent, next_class: n ? n.className : '', next_text: n ? n.textContent.slice(0, 300) : ''}); });
+out.page_width = document.documentElement.clientWidth;
+out.scroll_width = document.documentElement.scrollWidth;
+const pre = document.createElement('pre');
+pre.textContent = 'MEASURE' + JSON.stringify(out) + 'ENDMEASURE';
+document.body.appendChild(pre);
+</script>)js";
+
+json measure(const fs::path& page, const fs::path& work) {
+  std::string html = read_all(page);
+  const size_t end = html.rfind("</body>");
+  if (end == std::string::npos) throw std::runtime_error(page.string() + ": no </body>");
+  html.insert(end, measure_script);
+  const fs::path copy = page.parent_path() / "measure.html", profile = work / "measure-profile";
+  std::ofstream(copy) << html;
+  fs::remove_all(profile);
+  const std::string dom = shell_output(
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu --no-first-run"
+      " --disable-background-networking --disable-component-update --disable-sync --disable-extensions"
+      " '--host-resolver-rules=MAP * ~NOTFOUND' --window-size=1200,2000 --user-data-dir=" +
+      profile.string() + " --dump-dom file://" + fs::absolute(copy).string() + " 2>/dev/null");
+  fs::remove_all(profile);
+  fs::remove(copy);
+  const size_t a = dom.find("MEASURE{"), b = dom.find("ENDMEASURE", a);
+  if (a == std::string::npos || b == std::string::npos) throw std::runtime_error("no measurement in: " + dom.substr(0, 2000));
+  std::string text = dom.substr(a + 7, b - a - 7);
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{{"&lt;", "<"}, {"&gt;", ">"}, {"&amp;", "&"}})
+    for (size_t k = 0; (k = text.find(from, k)) != std::string::npos; k += to.size()) text.replace(k, from.size(), to);
+  return json::parse(text);
+}
+
+const json* find_titled(const json& list, const std::string& start) {
+  for (const json& f : list)
+    if (f["title"].get<std::string>().rfind(start, 0) == 0) return &f;
+  return nullptr;
+}
+
+int decimals(const std::string& label) {
+  const size_t d = label.find('.');
+  return d == std::string::npos ? 0 : int(label.size() - d - 1);
+}
+
+// 4 to 6 numeric tick labels, in one number format, placed linearly in their values: returns
+// the pixels per unit along the axis (x: left to right, y: bottom to top as values grow).
+double check_ticks(const json& ticks, bool along_x, const std::string& what) {
+  EXPECT_GE(ticks.size(), 4u) << what;
+  EXPECT_LE(ticks.size(), 6u) << what;
+  if (ticks.size() < 2) return 0.0;
+  std::vector<double> v, pos;
+  for (const json& t : ticks) {
+    const std::string s = t["text"];
+    EXPECT_EQ(decimals(s), decimals(ticks[0]["text"])) << what << ": " << s;
+    v.push_back(std::stod(s));
+    pos.push_back(along_x ? t["x"].get<double>() + 0.5 * t["w"].get<double>()
+                          : -(t["y"].get<double>() + 0.5 * t["h"].get<double>()));
+  }
+  const double per_unit = (pos.back() - pos.front()) / (v.back() - v.front());
+  EXPECT_GT(per_unit, 0) << what << ": values grow " << (along_x ? "rightwards" : "upwards");
+  for (size_t k = 1; k + 1 < v.size(); ++k)
+    EXPECT_NEAR(pos[k] - pos.front(), per_unit * (v[k] - v.front()), 1.5) << what << ": tick " << k;
+  return per_unit;
+}
+
+const json& section(const json& m, const std::string& id) {
+  for (const json& s : m["sections"])
+    if (s["id"] == id || s["text"] == id) return s;
+  static const json none = {{"id", ""}, {"next_class", "missing"}, {"next_text", "missing section"}};
+  ADD_FAILURE() << "no section " << id;
+  return none;
+}
+
 bool have_chromium() {
   return shell_output("command -v chromium").find("chromium") != std::string::npos;
 }
@@ -140,6 +238,139 @@ TEST_F(report_browser, run_and_compare_pages_render_without_errors) {
                                        << shot.log;
     expect_not_blank(shot.shot, page.string());
   }
+}
+
+TEST_F(report_browser, run_report_maps_have_real_aspect_mm_axes_colour_bars_and_sections) {
+  const fs::path dir = lg::test::fresh_dir("browser", "maps");
+  const json spec = {
+      {"name", "maps"},
+      {"geometry", json::array()},
+      {"sources", {{{"type", "point"}, {"flux_lm", 1000}, {"position", {0, 0, 100}}}}},
+      {"detectors",
+       {{{"id", "strip"}, {"type", "irradiance_plane"}, {"center", {0, 0, 0}}, {"normal", {0, 0, 1}},
+         {"size", {24, 300}}, {"cells", {6, 60}}, {"uniformity_roi_mm", {-6, -100, 6, 100}}},
+        {{"id", "line"}, {"type", "irradiance_plane"}, {"center", {40, 0, 0}}, {"normal", {0, 0, 1}},
+         {"size", {10, 200}}, {"cells", {1, 20}}},
+        {{"id", "exit"}, {"type", "irradiance_plane"}, {"center", {0, 0, -10}}, {"normal", {0, 0, 1}},
+         {"size", {320, 320}}, {"cells", {16, 16}}},
+        {{"id", "floor"}, {"type", "irradiance_plane"}, {"center", {0, 0, -400}}, {"normal", {0, 0, 1}},
+         {"size", {4000, 4000}}, {"cells", {20, 20}}}}},
+      {"solver", {{"method", "forward"}, {"photons", 40000}, {"seed", 3}}}};
+  std::ofstream(dir / "spec.json") << spec.dump(2);
+  auto r = lg::test::run_lightguide("run " + (dir / "spec.json").string() + " -o " + (dir / "out").string() + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path page = dir / "out" / "report.html";
+  const render_result shot = render(page, dir);
+  EXPECT_TRUE(shot.problems.empty()) << ::testing::PrintToString(shot.problems) << "\n" << shot.log;
+  const json m = measure(page, dir);
+
+  const auto check_map = [&](const std::string& id, double w_mm, double h_mm) {
+    SCOPED_TRACE(id);
+    const json* f = find_titled(m["heatmaps"], id + " ");
+    if (!f) {
+      ADD_FAILURE() << "no heatmap for " << id;
+      return 0.0;
+    }
+    const json& fr = (*f)["frame"];
+    EXPECT_NEAR(fr["w"].get<double>() / fr["h"].get<double>(), w_mm / h_mm, 0.02 * w_mm / h_mm);
+    // Ticks in mm: as many pixels per mm along x as the frame has.
+    EXPECT_NEAR(check_ticks((*f)["xt"], true, id + " x"), fr["w"].get<double>() / w_mm, 0.02 * fr["w"].get<double>() / w_mm);
+    EXPECT_NEAR(check_ticks((*f)["yt"], false, id + " y"), fr["h"].get<double>() / h_mm, 0.02 * fr["h"].get<double>() / h_mm);
+    check_ticks((*f)["bt"], false, id + " colour bar");
+    EXPECT_EQ(std::stod((*f)["bt"][0]["text"].get<std::string>()), 0.0) << "the colour bar starts at 0";
+    EXPECT_EQ((*f)["labels"], json({"x (mm)", "y (mm)", "lux"}));
+    EXPECT_NE((*f)["note"].get<std::string>().find("x runs right along (1, 0, 0)"), std::string::npos) << (*f)["note"];
+    EXPECT_NE((*f)["note"].get<std::string>().find("y up along (0, 1, 0)"), std::string::npos) << (*f)["note"];
+    return fr["w"].get<double>();
+  };
+  check_map("strip", 24, 300);
+  const double exit_w = check_map("exit", 320, 320), floor_w = check_map("floor", 4000, 4000);
+  EXPECT_GT(floor_w, 1.5 * exit_w) << "a 4 m floor is drawn larger than a 320 mm exit";
+  EXPECT_LE(floor_w, 500) << "within a sensible max size";
+  EXPECT_EQ((*find_titled(m["heatmaps"], "strip "))["outlines"], 1) << "the ROI is outlined";
+  EXPECT_EQ((*find_titled(m["heatmaps"], "exit "))["outlines"], 0) << "no ROI, no outline";
+  // The 1 x 20 detector: a profile chart, no heatmap, and no one-point chart across it.
+  EXPECT_EQ(find_titled(m["heatmaps"], "line "), nullptr);
+  EXPECT_NE(find_titled(m["lines"], "line (illuminance along y"), nullptr);
+  EXPECT_EQ(find_titled(m["lines"], "line along x"), nullptr);
+  EXPECT_NE(find_titled(m["lines"], "strip along x"), nullptr);
+
+  for (const char* id : {"ledger", "detectors", "profiles", "cameras", "Resolved spec"}) section(m, id);
+  EXPECT_EQ(section(m, "cameras")["next_class"], "na");
+  EXPECT_NE(section(m, "cameras")["next_text"].get<std::string>().find("Not applicable"), std::string::npos);
+  // The ledger: detected first, emitted last, lumens in one format.
+  const std::string html = read_all(page);
+  const size_t ledger = html.find("<table class=\"ledger\">");
+  ASSERT_NE(ledger, std::string::npos);
+  EXPECT_EQ(html.find("<tr><td>detected</td>", ledger), html.find("<tr><td>", ledger));
+  EXPECT_LE(m["scroll_width"].get<double>(), m["page_width"].get<double>()) << "nothing runs off the page";
+}
+
+TEST_F(report_browser, camera_only_run_has_its_own_section_at_the_pixel_aspect) {
+  const fs::path dir = lg::test::fresh_dir("browser", "camera");
+  std::ifstream in(fs::path(LIGHTGUIDE_EXAMPLES) / "pmma_rod_viewer.json");
+  json j = json::parse(in);
+  j["detectors"][0]["pixels"] = {40, 24};
+  j["solver"]["passes"] = 2;
+  j["solver"]["photons_per_pass"] = 2000;
+  std::ofstream(dir / "spec.json") << j.dump(2);
+  auto r = lg::test::run_lightguide("run " + (dir / "spec.json").string() + " -o " + (dir / "out").string() + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path page = dir / "out" / "report.html";
+  const render_result shot = render(page, dir);
+  EXPECT_TRUE(shot.problems.empty()) << ::testing::PrintToString(shot.problems) << "\n" << shot.log;
+  const json m = measure(page, dir);
+  EXPECT_EQ(section(m, "detectors")["next_class"], "na");
+  EXPECT_EQ(section(m, "profiles")["next_class"], "na");
+  EXPECT_NE(section(m, "cameras")["next_class"], "na");
+  const json* f = find_titled(m["heatmaps"], "eye ");
+  ASSERT_NE(f, nullptr);
+  const json& fr = (*f)["frame"];
+  EXPECT_NEAR(fr["w"].get<double>() / fr["h"].get<double>(), 40.0 / 24.0, 0.02 * 40.0 / 24.0);
+  EXPECT_NEAR(check_ticks((*f)["xt"], true, "columns"), fr["w"].get<double>() / 40, 0.02 * fr["w"].get<double>() / 40);
+  check_ticks((*f)["bt"], false, "colour bar");
+  EXPECT_EQ((*f)["labels"], json({"column (px)", "row (px)", "cd/m\u00b2"}));
+}
+
+TEST_F(report_browser, compare_sweep_is_drawn_in_parameter_order_with_unclipped_labels) {
+  const fs::path dir = lg::test::fresh_dir("browser", "sweep");
+  std::ifstream in(fs::path(LIGHTGUIDE_EXAMPLES) / "point_over_plane.json");
+  json j = json::parse(in);
+  j["solver"] = {{"method", "forward"}, {"photons", 20000}};
+  // Values out of order: the chart must sort them.
+  j["sweep"] = {{"pointer", "/sources/0/position/2"}, {"values", {160, 60, 110}}};
+  std::ofstream(dir / "spec.json") << j.dump(2);
+  auto r = lg::test::run_lightguide("compare " + (dir / "spec.json").string() + " -o " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path page = dir / "out" / "report.html";
+  const render_result shot = render(page, dir);
+  EXPECT_TRUE(shot.problems.empty()) << ::testing::PrintToString(shot.problems) << "\n" << shot.log;
+  const json m = measure(page, dir);
+  const json* eff = find_titled(m["lines"], "floor: efficiency vs /sources/0/position/2");
+  ASSERT_NE(eff, nullptr) << m["lines"].dump();
+  // Base (100) and the three points, markers left to right in parameter order, each with a bar.
+  ASSERT_EQ((*eff)["markers"].size(), 4u);
+  EXPECT_EQ((*eff)["error_bars"], 4);
+  const double per_unit = check_ticks((*eff)["xt"], true, "sweep x");
+  const double x0 = (*eff)["markers"][0].get<double>();
+  const double want[4] = {60, 100, 110, 160};
+  for (size_t k = 1; k < 4; ++k)
+    EXPECT_NEAR((*eff)["markers"][k].get<double>() - x0, per_unit * (want[k] - want[0]), 1.5) << k;
+  // Bar charts: full labels inside their SVG; values clear of the error bars.
+  ASSERT_FALSE(m["bars"].empty());
+  for (const json& b : m["bars"]) {
+    const json &s = b["svg"], &l = b["label"], &v = b["value"];
+    EXPECT_LE(l["x"].get<double>() + l["w"].get<double>(), s["x"].get<double>() + s["w"].get<double>() + 0.5) << l["text"];
+    EXPECT_LE(v["x"].get<double>() + v["w"].get<double>(), s["x"].get<double>() + s["w"].get<double>() + 0.5) << l["text"];
+    if (!b["error"].is_null()) {
+      EXPECT_GE(v["x"].get<double>(), b["error"]["x"].get<double>() + b["error"]["w"].get<double>()) << l["text"];
+    }
+  }
+  // Heatmaps of the variants: all drawn, at the floor's square aspect.
+  EXPECT_EQ(m["heatmaps"].size(), 4u);
+  for (const json& f : m["heatmaps"])
+    EXPECT_NEAR(f["frame"]["w"].get<double>() / f["frame"]["h"].get<double>(), 1.0, 0.02);
+  EXPECT_LE(m["scroll_width"].get<double>(), m["page_width"].get<double>()) << "tables and maps wrap";
 }
 
 TEST_F(report_browser, console_errors_are_caught) {

@@ -5,6 +5,7 @@
 #include "tests/cli/cli_run.h"
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -89,10 +90,11 @@ TEST(cli_uniformity, metrics_targets_and_grid_csv) {
       EXPECT_EQ(std::stod(g[0]), std::stod(row[1]));
       EXPECT_EQ(std::stod(g[size_t(ix) + 1]), std::stod(row[2]));
     }
-  std::ifstream gt(dir / "out" / "floor_grid.csv");
-  std::string first;
-  std::getline(gt, first);
-  EXPECT_NE(first.find("point"), std::string::npos) << "spec name in the header: " << first;
+  const auto sidecar_title = [&](const char* file) {
+    std::ifstream in(dir / "out" / file);
+    return json::parse(in)["title"].get<std::string>();
+  };
+  EXPECT_NE(sidecar_title("floor_grid.csv.json").find("point"), std::string::npos) << "spec name in the sidecar";
 
   // report.html: self-contained (nothing fetched), a heatmap per detector, the metric table.
   std::ifstream ht(dir / "out" / "report.html");
@@ -130,9 +132,7 @@ TEST(cli_uniformity, metrics_targets_and_grid_csv) {
       EXPECT_NEAR(std::stod(row[3]), std::sqrt(var), 1e-6 * std::sqrt(var));
       EXPECT_NEAR(std::stod(row[4]), centre, 1e-6 * centre);
     }
-  std::ifstream pt(dir / "out" / "floor_profile.csv");
-  std::getline(pt, first);
-  EXPECT_NE(first.find("point"), std::string::npos) << "spec name in the header: " << first;
+  EXPECT_NE(sidecar_title("floor_profile.csv.json").find("point"), std::string::npos) << "spec name in the sidecar";
 }
 
 TEST(cli_uniformity, error_fields_and_the_low_count_warning) {
@@ -210,6 +210,44 @@ TEST(cli_uniformity, roi_and_bad_keys_name_the_pointer) {
   bad = j;
   bad["detectors"][0]["uniformity_targets"] = {{"cv", -1}};
   expect_error(bad, "/detectors/0/uniformity_targets/cv: must be >= 0");
+
+  // Circle and polygon forms: each fault names the file and the pointer of the bad value.
+  const auto roi_error = [&](const json& roi, const std::string& pointer, const std::string& what) {
+    json b = j;
+    b["detectors"][0]["uniformity_roi_mm"] = roi;
+    expect_error(b, "bad.json: /detectors/0/uniformity_roi_mm" + pointer + ": ");
+    expect_error(b, what);
+  };
+  const json centre = {0, 0};
+  roi_error({{"circle", {{"center", centre}, {"radius", -5}}}}, "/circle/radius", "must be");
+  roi_error({{"circle", {{"center", {0}}, {"radius", 5}}}}, "/circle/center", "must be [x, y]");
+  roi_error({{"circle", {{"center", {0, "a"}}, {"radius", 5}}}}, "/circle/center/1",
+            "must be a finite number");
+  roi_error({{"circle", {{"radius", 5}}}}, "/circle/center", "is required");
+  roi_error({{"circle", {{"center", {2 * w, 0}}, {"radius", 5}}}}, "", "contains no cell centre");
+  roi_error({{"circle", {{"center", centre}, {"radius", 5}}}, {"polygon", {{0, 0}, {1, 0}, {0, 1}}}},
+            "", "not both");
+  roi_error({{"square", 5}}, "", "must be [x_min, y_min, x_max, y_max]");
+  roi_error({{"polygon", {{0, 0}, {50, 0}}}}, "/polygon", "must be an array of >= 3 vertices");
+  roi_error({{"polygon", {{0, 0}, {50, 0}, {50, 0}, {0, 50}}}}, "/polygon/2", "repeats the vertex");
+  // A bow tie: edges 0 and 2 cross.
+  roi_error({{"polygon", {{-50, -50}, {50, 50}, {50, -50}, {-50, 50}}}}, "/polygon", "is not simple");
+  // Three collinear vertices doubling back: edge 1 runs back over edge 0.
+  roi_error({{"polygon", {{-50, 0}, {50, 0}, {0, 0}}}}, "/polygon/1", "folds the polygon back");
+  roi_error({{"polygon", {{0, 0}, {50, 0}, {0, 50}}}, {"extra", 1}}, "/extra", "unknown");
+  roi_error({{"polygon", {{1, 1}, {2, 1}, {1, 2}}}}, "", "contains no cell centre");  // between centres
+
+  // Accepted forms run, and their cell ranges follow the shapes: a circle of radius w / 4 about
+  // the centre spans the cells of the rectangle of the same bounds (20 mm cells, 100 mm radius).
+  json ok = j;
+  ok["detectors"][0]["uniformity_roi_mm"] = {{"circle", {{"center", centre}, {"radius", w / 4}}}};
+  std::ofstream(dir / "circle.json") << ok.dump(2);
+  const auto v = run_lightguide("validate " + (dir / "circle.json").string());
+  EXPECT_EQ(v.code, 0) << v.out;
+  ok["detectors"][0]["uniformity_roi_mm"] = {{"polygon", {{0, 0}, {0, h / 4}, {w / 4, 0}}}};  // clockwise
+  std::ofstream(dir / "polygon.json") << ok.dump(2);
+  const auto pv = run_lightguide("validate " + (dir / "polygon.json").string());
+  EXPECT_EQ(pv.code, 0) << pv.out;
 }
 
 }  // namespace
@@ -235,7 +273,9 @@ TEST(cli_compare, variants_and_sweep_reach_their_fields) {
   for (size_t k = 1; k < rows.size(); ++k) {
     std::ifstream in(dir / "out" / rows[k][0] / "summary.json");
     const json s = json::parse(in);
-    EXPECT_EQ(std::stod(rows[k][2]), s["detectors"]["floor"]["efficiency"].get<double>()) << rows[k][0];
+    const size_t col = size_t(std::find(rows[0].begin(), rows[0].end(), "floor:efficiency") - rows[0].begin());
+    ASSERT_LT(col, rows[k].size());
+    EXPECT_EQ(std::stod(rows[k][col]), s["detectors"]["floor"]["efficiency"].get<double>()) << rows[k][0];
   }
   // report.html: every variant in the ranked table, one heatmap per variant in a row.
   std::ifstream ht(dir / "out" / "report.html");
@@ -278,6 +318,35 @@ TEST(cli_compare, two_bundled_examples) {
   EXPECT_EQ(rows[0].size(), rows[2].size());
   for (const char* name : {"point_over_plane", "led_bar_graded_holes"})
     EXPECT_TRUE(fs::exists(dir / "out" / name / "summary.json")) << name;
+}
+
+
+TEST(cli_uniformity, round_exits_read_a_circle_roi_not_dark_corners) {
+  // Issue 13: the bundled round exits on square detectors read min_over_max 0 +- 0 and warned
+  // to trace more photons while their region was the whole grid; with a circle on the exit
+  // every counted cell is lit, so the min-based metrics are positive with an error and no
+  // warning appears, at a tenth of the examples' photons.
+  for (const auto& [name, id] : std::vector<std::pair<std::string, std::string>>{
+           {"daylight_pipe_elbows", "pipe_exit"}, {"pmma_rod_led", "exit"},
+           {"prism_light_pipe_led", "far_end"}}) {
+    bool circle = false;
+    const json spec = example(name + ".json");  // kept: a range over a temporary's member dangles
+    for (const auto& d : spec["detectors"])
+      circle = circle || (d["id"] == id && d["uniformity_roi_mm"].contains("circle"));
+    EXPECT_TRUE(circle) << name;
+    const fs::path dir = spec_dir("round_" + name);
+    const auto r = run_lightguide("run " + (fs::path(LIGHTGUIDE_EXAMPLES) / (name + ".json")).string() +
+                                  " -o " + (dir / "out").string() + " --quiet --photons 100000 --seed 5");
+    ASSERT_EQ(r.code, 0) << r.out;
+    std::ifstream in(dir / "out" / "summary.json");
+    const json u = json::parse(in)["detectors"][id]["uniformity"];
+    EXPECT_FALSE(u.contains("warning")) << name << ": " << u;
+    for (const char* m : {"min_over_max", "min_over_mean", "nine_point", "thirteen_point"}) {
+      ASSERT_TRUE(u[m]["value"].is_number()) << name << " " << m << ": " << u[m];
+      EXPECT_GT(u[m]["value"].get<double>(), 0.0) << name << " " << m;
+      EXPECT_GT(u[m]["stderr"].get<double>(), 0.0) << name << " " << m;
+    }
+  }
 }
 
 }  // namespace

@@ -287,6 +287,25 @@ TEST(spec, output_ids_are_portable_file_stems_that_never_collide) {
   EXPECT_EQ(error_of(with_second("exit_profile", "luminance_meter")), "");
 }
 
+TEST(spec, a_cylinders_axial_table_is_one_of_its_files) {
+  const auto error_of_ids = [](const std::string& a, const std::string& b) {
+    const json j = {{"name", "t"},
+                    {"materials", json::object()},
+                    {"geometry", json::array()},
+                    {"sources", {{{"type", "point"}, {"flux_lm", 1}, {"position", {0, 0, 50}}}}},
+                    {"detectors",
+                     {{{"id", a}, {"type", "cylinder_surface"}, {"base", {0, 0, 0}}, {"axis", {0, 0, 1}},
+                       {"radius", 20}, {"length", 100}, {"cells", {4, 8}}},
+                      {{"id", b}, {"type", "irradiance_plane"}, {"center", {0, 0, 200}},
+                       {"normal", {0, 0, -1}}, {"size", {10, 10}}, {"cells", {2, 2}}}}}};
+    return error_of(j);
+  };
+  EXPECT_NE(error_of_ids("pipe", "pipe_axial").find("/detectors/1/id: 'pipe_axial' would write pipe_axial.csv, "
+                                                  "a file detector 'pipe' writes too"),
+            std::string::npos);
+  EXPECT_EQ(error_of_ids("pipe", "pipe_ax"), "");
+}
+
 // Issue 11 item 15: every number within what the arithmetic carries, the pointer named.
 TEST(spec, numbers_are_bounded_to_what_the_arithmetic_carries) {
   struct edge { const char* pointer; json ok, bad; const char* message; };
