@@ -13,4 +13,4 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=
 # The convergence-rate tests, the error-honesty suite and the scale checks that need millions of
 # photons for their power are statistics, not memory: left to the optimised suite (lighter tests
 # run the same code paths here).
-./build-asan/tests/core/core_tests --gtest_filter='-sppm.*kernel_rmse*:error_honesty.*:sppm.plane_mirror*:sppm.classic_kernels*:sppm.wide_cones*:path_tracer.camera_inside*:path_tracer.light_passes*'
+./build-asan/tests/core/core_tests --gtest_filter='-sppm.*kernel_rmse*:error_honesty.*:sppm.plane_mirror*:sppm.classic_kernels*:sppm.wide_cones*:path_tracer.camera_inside*:path_tracer.light_passes*:lens_guiding.guided_images*:lens_guiding.guided_rod*:lens_guiding.a_lone*'
