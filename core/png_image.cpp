@@ -143,23 +143,4 @@ png_pixels read_png(const std::string& path) {
   }
 }
 
-std::vector<uint8_t> tone_map(const std::vector<float>& v) {
-  std::vector<float> sorted;
-  for (float x : v)
-    if (std::isfinite(x) && x > 0.0f) sorted.push_back(x);
-  float white = 1.0f;
-  if (!sorted.empty()) {
-    const size_t k = std::min(sorted.size() - 1, size_t(0.99 * double(sorted.size())));
-    std::nth_element(sorted.begin(), sorted.begin() + ptrdiff_t(k), sorted.end());
-    white = sorted[k] > 0.0f ? sorted[k] : 1.0f;
-  }
-  std::vector<uint8_t> out(v.size());
-  for (size_t i = 0; i < v.size(); ++i) {
-    const double x = std::clamp(std::isfinite(v[i]) ? double(v[i]) / white : 0.0, 0.0, 1.0);
-    const double g = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
-    out[i] = uint8_t(std::lround(255.0 * g));
-  }
-  return out;
-}
-
 }  // namespace lg

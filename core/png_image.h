@@ -33,7 +33,4 @@ struct png_pixels {
 png_pixels decode_png_bytes(const std::vector<uint8_t>& bytes);
 png_pixels read_png(const std::string& path);
 
-// Tone-maps linear values to 8 bits: scales the 99th percentile to white, sRGB-style gamma.
-std::vector<uint8_t> tone_map(const std::vector<float>& values);
-
 }  // namespace lg
