@@ -143,6 +143,25 @@ TEST(detector_png, camera_png_has_the_cameras_pixel_count) {
   EXPECT_EQ(pixel(p, 39, 23), viridis_entry(255));
 }
 
+TEST(detector_png, a_mostly_black_camera_is_scaled_to_its_lit_pixels) {
+  // A small LED: 5 of 1000 pixels lit (1 to 5 cd/m^2). The top of the scale is the 99th
+  // percentile of the lit pixels, 5 (rank min(4, 0.99 x 5)); over all pixels it would be 0
+  // and every lit pixel would take the top colour.
+  camera_stats c;
+  c.id = "led";
+  c.width = 40;
+  c.height = 25;
+  c.pixels.assign(1000, {0.0, 0.0, 0.0, 0.0});
+  for (int k = 1; k <= 5; ++k) c.pixels[size_t(100 * k)].value = double(k);
+  EXPECT_EQ(camera_scale_max(c), 5.0);
+  const fs::path path = temp_file("led.png");
+  write_camera_png(path.string(), c);
+  const png_pixels p = read_png(path.string());
+  EXPECT_EQ(pixel(p, 100 % 40, 100 / 40), viridis(1.0 / 5.0));
+  EXPECT_EQ(pixel(p, 500 % 40, 500 / 40), viridis_entry(255));
+  EXPECT_EQ(pixel(p, 0, 0), viridis_entry(0));
+}
+
 TEST(svg_chart, nice_ticks_give_4_to_6_even_ticks_in_one_format) {
   for (const auto& [lo, hi] : std::vector<std::pair<double, double>>{
            {-12, 12}, {-150, 150}, {0, 1}, {0, 24.0}, {0, 0.0037}, {-2000, 2000}, {0, 7.3e5}, {3, 3}, {0, 96}}) {

@@ -550,6 +550,22 @@ TEST(roi_cells, a_square_polygon_is_the_rectangle_form) {
   EXPECT_EQ(uniformity_points(rect)[4], (std::array<int, 2>{9, 5}));
 }
 
+TEST(roi_cells, sample_points_sit_at_the_standard_fractions_of_the_box) {
+  // A rectangle over the whole of a 24 x 24 grid of 1 mm cells: the 9 points at 1/6, 1/2, 5/6
+  // of the box (cells 4, 12, 20) and the 4 near-corner points at 1/12 and 11/12 (cells 2, 22),
+  // as the cell-index form without a region places them.
+  irradiance_detector d;
+  d.width = d.height = 24;
+  d.nx = d.ny = 24;
+  const auto pts = uniformity_points(roi_cells(d, -12.0, -12.0, 12.0, 12.0));
+  int k = 0;
+  for (int y : {4, 12, 20})
+    for (int x : {4, 12, 20}) EXPECT_EQ(pts[size_t(k++)], (std::array<int, 2>{x, y}));
+  for (int y : {2, 22})
+    for (int x : {2, 22}) EXPECT_EQ(pts[size_t(k++)], (std::array<int, 2>{x, y}));
+  EXPECT_EQ(pts, uniformity_points(full_grid(24, 24)));
+}
+
 TEST(roi_cells, circle_shares_add_up_to_its_area_and_points_fall_inside) {
   irradiance_detector d;
   d.width = 24;
