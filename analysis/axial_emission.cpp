@@ -24,11 +24,14 @@ axial_emission axial_emission_from_counts(const irradiance_detector& d, const de
 axial_emission axial_emission_from_cells(const irradiance_detector& d,
                                          const std::vector<estimate>& cell_lux) {
   axial_emission a;
-  const double cell_m2 = 1e-6 * d.cell_area_mm2(), band_m = 1e-3 * d.width / d.nx;
+  const double band_m = 1e-3 * d.width / d.nx;
   for (int ix = 0; ix < d.nx; ++ix) {
     double f = 0.0, var = 0.0;
     for (int iy = 0; iy < d.ny; ++iy) {
-      const estimate& e = cell_lux[size_t(iy) * d.nx + ix];
+      const int k = iy * d.nx + ix;
+      const double cell_m2 = 1e-6 * d.cell_area_mm2(k);
+      if (!(cell_m2 > 0.0)) continue;  // a receiver's cell without faces
+      const estimate& e = cell_lux[size_t(k)];
       f += e.value * cell_m2;
       var += std::pow(e.stderr_ * cell_m2, 2);
     }

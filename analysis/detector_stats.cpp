@@ -43,7 +43,6 @@ detector_stats reduce_detector(const irradiance_detector& d, const detector_coun
   s.efficiency = {s.flux_lm.value / total_flux_lm, s.flux_lm.stderr_ / total_flux_lm, 0.0,
                   s.flux_lm.error / total_flux_lm};
 
-  const double lux_per_lm = 1e6 / d.cell_area_mm2();  // lm per mm^2 -> lm per m^2
   s.cell_lux.resize(c.cells);
   std::vector<uint64_t> cell_batches(B);
   double sum = 0.0;
@@ -51,7 +50,7 @@ detector_stats reduce_detector(const irradiance_detector& d, const detector_coun
   s.max_lux = -HUGE_VAL;
   for (int k = 0; k < c.cells; ++k) {
     for (int b = 0; b < B; ++b) cell_batches[b] = c.counts[size_t(b) * c.cells + k];
-    s.cell_lux[k] = batch_estimate(cell_batches, r.batch_photons, total_flux_lm, lux_per_lm, confidence);
+    s.cell_lux[k] = batch_estimate(cell_batches, r.batch_photons, total_flux_lm, d.lux_per_lm(k), confidence);
     sum += s.cell_lux[k].value;
     s.min_lux = std::min(s.min_lux, s.cell_lux[k].value);
     s.max_lux = std::max(s.max_lux, s.cell_lux[k].value);

@@ -1,6 +1,8 @@
 add_library(lightguide_core
+  coincident_mask.cpp
   detector.cpp
   exr_image.cpp
+  face_attachments.cpp
   input_file.cpp
   fresnel.cpp
   interface.cpp
@@ -18,6 +20,7 @@ add_library(lightguide_core
   kernel_estimate.cpp
   path_sampler.cpp
   primary_guide.cpp
+  receiver_layout.cpp
   replicate_stats.cpp
   solver_settings.cpp
   surface_regions.cpp

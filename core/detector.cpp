@@ -13,11 +13,19 @@ int irradiance_detector::facets() const {
   return ny * std::max(1, (128 + ny - 1) / ny);
 }
 
-double irradiance_detector::cell_area_mm2() const {
+double irradiance_detector::cell_area_mm2(int cell) const {
+  if (receiver) return face_area_mm2[size_t(cell)];
   if (shape == detector_shape::plane) return (width / nx) * (height / ny);
   const int f = facets();
   const double facet_width = 2.0 * radius * std::sin(pi / f);
   return (width / nx) * facet_width * (f / ny);
+}
+
+double irradiance_detector::area_mm2() const {
+  if (!receiver) return cell_area_mm2(0) * cell_count();
+  double a = 0.0;
+  for (double x : face_area_mm2) a += x;
+  return a;
 }
 
 double irradiance_detector::angular_solid_angle_sr(int i) const {
@@ -93,6 +101,7 @@ detector_locator::detector_locator(const irradiance_detector& d)
       inv_cell_w(d.nx / d.width),
       inv_cell_h(d.ny / d.height),
       cells_per_radian(d.ny / (2.0 * pi)),
+      radius(d.radius),
       nx(d.nx),
       ny(d.ny),
       cylinder(d.shape == detector_shape::cylinder),
@@ -119,6 +128,24 @@ int detector_locator::angular_cell(const vec3& p, const vec3& d) const {
   const int it = std::clamp(int(theta * theta_bins_per_rad), 0, n_theta - 1);
   const int ip = std::clamp(int(phi * phi_bins_per_rad), 0, n_phi - 1);
   return it * n_phi + ip;
+}
+
+Eigen::Vector2d detector_locator::local(const vec3& p) const {
+  const vec3 q = p - center;
+  if (cylinder) return {q.dot(axis), radius * std::atan2(q.dot(side), q.dot(up))};
+  return {q.dot(right), q.dot(up)};
+}
+
+bool detector_locator::covers(const vec3& p) const {
+  const vec3 q = p - center;
+  if (cylinder) return std::abs(q.dot(axis)) <= half_w;
+  return std::abs(q.dot(right)) <= half_w && std::abs(q.dot(up)) <= half_h;
+}
+
+vec3 detector_locator::front_normal(const vec3& p) const {
+  if (!cylinder) return axis;
+  const vec3 q = p - center;
+  return -(q - q.dot(axis) * axis).normalized();
 }
 
 int detector_locator::cell(const vec3& p) const {

@@ -24,14 +24,19 @@
 // theta bin. Cells are indexed i_theta * n_phi + i_phi.
 #pragma once
 
+#include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "core/face_attachments.h"
 #include "core/math.h"
 #include "core/mesh.h"
 
 namespace lg {
 
 enum class detector_shape { plane, cylinder };
+struct receiver_pieces;  // core/receiver_layout.h
 
 struct irradiance_detector {
   std::string id;
@@ -44,6 +49,16 @@ struct irradiance_detector {
   int nx = 1, ny = 1;                // cylinder: axial x azimuthal cells
   bool absorbing = true;
   int n_theta = 0, n_phi = 0;        // angular cells; 0: none
+
+  // Surface receivers (spec type surface_receiver, core/face_attachments.h): no surface of
+  // their own, they count at faces of objects; the frame above (a plane or a cylinder) only
+  // lays the cells out over those faces, and a cell's area is the area of the faces in it.
+  bool receiver = false;
+  attach_kind measure = attach_kind::incident;  // incident, exiting or absorbed
+  int8_t side = 0;  // of the faces' winding normals: +1, -1, 0 both (core/face_attachments.h)
+  std::vector<std::pair<int, int>> faces;  // (object, role) pairs it counts at
+  std::vector<double> face_area_mm2;       // per cell: the faces' area inside it
+  std::shared_ptr<const receiver_pieces> pieces;  // the faces' parts in each cell
 
   bool angular() const { return n_theta > 0 && n_phi > 0; }
   int angular_cell_count() const { return angular() ? n_theta * n_phi : 0; }
@@ -62,8 +77,15 @@ struct irradiance_detector {
   vec3 up_axis() const { return frame(normal.normalized(), up).t; }
   vec3 side_axis() const { return normal.normalized().cross(up_axis()); }
   int facets() const;  // cylinder tessellation: a multiple of ny, at least 128
-  double cell_area_mm2() const;
-  double area_mm2() const { return cell_area_mm2() * cell_count(); }
+  // A plane's or cylinder's cells all have one area; a receiver's are the faces' area in each.
+  double cell_area_mm2(int cell) const;
+  double area_mm2() const;
+  // Illuminance (lux) of one lumen spread over cell `cell`; 0 for a receiver's cell that holds
+  // no face (no area, no light).
+  double lux_per_lm(int cell) const {
+    const double a = cell_area_mm2(cell);
+    return a > 0.0 ? 1e6 / a : 0.0;
+  }
   int cell_count() const { return nx * ny; }
   // Cell centre in the detector's own frame (mm).
   double cell_x(int ix) const { return -0.5 * width + (ix + 0.5) * width / nx; }
@@ -84,10 +106,18 @@ struct irradiance_detector {
 struct detector_locator {
   vec3 center, axis, right, up, side;
   double half_w, half_h, inv_cell_w, inv_cell_h, cells_per_radian;
+  double radius;
   int nx, ny;
   bool cylinder, absorbing;
 
   explicit detector_locator(const irradiance_detector& d);
+  // The detector's 2-D coordinates of p (core/coincident_mask.h): a plane's frame x, y; a
+  // cylinder's distance along the axis from the middle and radius x azimuth.
+  Eigen::Vector2d local(const vec3& p) const;
+  // Whether p lies within the detector's extent (a plane's rectangle, a cylinder's length).
+  bool covers(const vec3& p) const;
+  // The unit normal on the front side at p (a cylinder's smooth inward normal).
+  vec3 front_normal(const vec3& p) const;
   int n_theta, n_phi;
   double theta_bins_per_rad, phi_bins_per_rad;
   // Row-major cell index (row 0 at the -y edge) of a point on the detector.

@@ -43,4 +43,16 @@ surface_crossing resolve_crossing(const scene& s, const ray_hit& h, const vec3& 
   return c;
 }
 
+bool absorbing_layer(const scene& s, const ray_hit& h, int side, int own) {
+  if (h.attach < 0) return false;
+  const face_attachment* a = s.attachments(h.attach);
+  const uint32_t n = s.attachment_list_at(h.attach).count;
+  for (uint32_t i = 0; i < n; ++i)
+    if (a[i].kind == attach_kind::layer && a[i].side == side && a[i].detector != own &&
+        s.detectors()[size_t(a[i].detector)].absorbing &&
+        s.detector_frame(size_t(a[i].detector)).covers(h.p))
+      return true;
+  return false;
+}
+
 }  // namespace lg

@@ -16,4 +16,10 @@ struct surface_crossing {
 surface_crossing resolve_crossing(const scene& s, const ray_hit& h, const vec3& o, const vec3& d,
                                   const media_stack& media);
 
+// Eye paths: whether an absorbing detector lying on the face of hit h, on `side` of it (+1:
+// where its winding normal points), covers the hit point (core/face_attachments.h). A ray
+// arriving from that side meets it before the face, one leaving into it after: to the eye it
+// is black. Detector `own` is skipped (the one an eye path starts from).
+bool absorbing_layer(const scene& s, const ray_hit& h, int side, int own = -1);
+
 }  // namespace lg

@@ -38,14 +38,23 @@ class path_sampler {
   double direct_light(const vec3& x, const vec3& n, double f, sample_stream& u,
                       uint64_t& segments) const;
   // Radiance arriving at o from direction -d. count_emission: whether emission reached next
-  // counts (false right after a diffuse vertex whose light sample covered it).
+  // counts (false right after a diffuse vertex whose light sample covered it). With `first`,
+  // the ray's first hit is given (at o: an eye path that starts on a face), and detector `own`
+  // lying on that face is not met there (the path starts from it).
   double radiance(vec3 o, vec3 d, media_stack media, bool count_emission, sample_stream& u,
-                  uint64_t& segments) const;
+                  uint64_t& segments, const ray_hit* first = nullptr, int own = -1) const;
 
  private:
+  // The hit on the object face that detector d lies on at p (core/face_attachments.h), if any.
+  bool face_under(size_t d, const vec3& p, ray_hit& h) const;
+  std::vector<media_stack> detector_media(size_t d) const;
+
   const scene& s_;
   int max_depth_;
-  std::vector<media_stack> camera_media_, detector_media_;
+  std::vector<media_stack> camera_media_;
+  std::vector<std::vector<media_stack>> detector_media_;  // per detector: one, or one per cell
+  // Per detector lying on faces: the media on its side of them (empty stack otherwise).
+  std::vector<media_stack> layer_media_;
   std::vector<luminance_camera::frame_axes> camera_axes_;
 };
 

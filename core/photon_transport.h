@@ -148,29 +148,21 @@ class tracer {
       on_segment(o, d, h.t, h.p);
       const surface& sf = surfaces[h.surface];
       const double cos_d = d.dot(h.ng);  // < 0: arriving on the side the normal points to
-      on_hit(h, d, bounces < mis_max_vertices || q < 0.0 ? q : 0.0);
+      const double q_hit = bounces < mis_max_vertices || q < 0.0 ? q : 0.0;
 
       if (sf.detector >= 0) {
-        const detector_locator& df = frames_[sf.detector];
-        const bool front = cos_d < 0.0;
-        if (front) {
-          detector_counts& dc = t.detectors[sf.detector];
-          ++dc.counts[size_t(batch) * dc.cells + size_t(df.cell(h.p))];
-          if (df.n_theta > 0) {
-            detector_counts& ac = t.angular[sf.detector];
-            ++ac.counts[size_t(batch) * ac.cells + size_t(df.angular_cell(h.p, d))];
-          }
-        }
-        if (df.absorbing) {
-          if (front)
-            ++t.ledger.detected;
-          else
-            ++t.ledger.absorbed_detector_back;
-          return;
-        }
+        if (h.attach >= 0) carried_passes(h, d, q_hit, batch, t, on_hit);
+        on_hit(h, d, q_hit);
+        if (detector_pass(sf.detector, h.p, d, cos_d < 0.0, batch, t)) return;
         o = scene::offset_origin(h.p, h.ng, d);  // a virtual plane: pass through
         continue;
       }
+
+      // Detectors lying on the face and receivers counting at it (core/face_attachments.h).
+      const int arrive = cos_d < 0.0 ? 1 : -1;
+      if (h.attach >= 0 && face_events(h, d, arrive, attach_kind::incident, q_hit, batch, t, on_hit))
+        return;
+      on_hit(h, d, q_hit);
 
       if (bounces >= st_.max_bounces) {
         ++t.ledger.terminated;
@@ -182,17 +174,92 @@ class tracer {
       const int mat = c.material;
       const scatter_result r = materials[mat]->sample(c.it, rng);
       if (r.kind == scatter_kind::absorbed) {
+        if (h.attach >= 0) face_events(h, d, arrive, attach_kind::absorbed, q_hit, batch, t, on_hit);
         ++t.ledger.absorbed_surface[mat];
         return;
       }
       if (r.kind == scatter_kind::transmitted) media = c.after;
       if (mis) q = !r.specular ? 0.0 : q > 0.0 ? q * r.survival : q;
       d = r.dir;
+      if (h.attach >= 0 &&
+          face_events(h, d, d.dot(h.ng) > 0.0 ? 1 : -1, attach_kind::exiting,
+                      bounces < mis_max_vertices || q < 0.0 ? q : 0.0, batch, t, on_hit))
+        return;
       o = scene::offset_origin(h.p, h.ng, d);
     }
   }
 
  private:
+  // A photon at detector di, travelling along dir, hitting its front or its back: counted at
+  // the front; true when the detector stops it (absorbing).
+  bool detector_pass(int di, const vec3& p, const vec3& dir, bool front, int batch, tallies& t) const {
+    const detector_locator& df = frames_[size_t(di)];
+    if (front) {
+      detector_counts& dc = t.detectors[size_t(di)];
+      ++dc.counts[size_t(batch) * dc.cells + size_t(df.cell(p))];
+      if (df.n_theta > 0) {
+        detector_counts& ac = t.angular[size_t(di)];
+        ++ac.counts[size_t(batch) * ac.cells + size_t(df.angular_cell(p, dir))];
+      }
+    }
+    if (!df.absorbing) return false;
+    if (front)
+      ++t.ledger.detected;
+    else
+      ++t.ledger.absorbed_detector_back;
+    return true;
+  }
+
+  // The virtual detectors that detector hit h carries (sharing its surface there) count first.
+  template <class hook>
+  void carried_passes(const ray_hit& h, const vec3& dir, double q, int batch, tallies& t,
+                      hook&& on_hit) const {
+    const face_attachment* a = s_.attachments(h.attach);
+    const uint32_t n = s_.attachment_list_at(h.attach).count;
+    for (uint32_t i = 0; i < n; ++i) {
+      const detector_locator& df = frames_[size_t(a[i].detector)];
+      if (!df.covers(h.p)) continue;
+      ray_hit dh = h;
+      dh.surface = s_.detector_surface(size_t(a[i].detector));
+      dh.attach = -1;
+      dh.ng = df.front_normal(h.p);
+      on_hit(dh, dir, q);
+      detector_pass(a[i].detector, h.p, dir, dir.dot(dh.ng) < 0.0, batch, t);
+    }
+  }
+
+  // The attachments of face hit h at one moment of the photon's interaction: `when` is
+  // incident (arriving from `side` along dir, before the face acts), exiting (leaving into
+  // `side` along dir, after it) or absorbed (by the face, arriving from `side`). Detector
+  // layers on the side concerned are passed (before and after the face acts); receivers of
+  // that kind count. Every count is offered to on_hit as a hit on the detector's surface
+  // record, with a normal the photon travels against. True when a detector stopped the photon.
+  template <class hook>
+  bool face_events(const ray_hit& h, const vec3& dir, int side, attach_kind when, double q, int batch,
+                   tallies& t, hook&& on_hit) const {
+    const face_attachment* a = s_.attachments(h.attach);
+    const uint32_t n = s_.attachment_list_at(h.attach).count;
+    for (uint32_t i = 0; i < n; ++i) {
+      const face_attachment& at = a[i];
+      ray_hit dh = h;
+      dh.surface = s_.detector_surface(size_t(at.detector));
+      dh.attach = -1;
+      if (at.kind == attach_kind::layer) {
+        if (when == attach_kind::absorbed || at.side != side) continue;
+        const detector_locator& df = frames_[size_t(at.detector)];
+        if (!df.covers(h.p)) continue;
+        dh.ng = df.front_normal(h.p);
+        on_hit(dh, dir, q);
+        if (detector_pass(at.detector, h.p, dir, dir.dot(dh.ng) < 0.0, batch, t)) return true;
+      } else if (at.kind == when && side_counts(at.side, side)) {
+        dh.ng = dir.dot(h.ng) < 0.0 ? h.ng : vec3(-h.ng);
+        on_hit(dh, dir, q);
+        detector_pass(at.detector, h.p, dir, true, batch, t);  // receivers never stop photons
+      }
+    }
+    return false;
+  }
+
   const scene& s_;
   const trace_settings& st_;
   std::vector<detector_locator> frames_;

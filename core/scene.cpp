@@ -91,7 +91,7 @@ int scene::add_object(scene_object o) {
   }
   std::vector<int32_t> face_surface(o.mesh.triangles.size());
   for (size_t f = 0; f < face_surface.size(); ++f) face_surface[f] = role_surface[o.mesh.face_role[f]];
-  attach(o.mesh, std::move(face_surface));
+  object_geom_.push_back(attach(o.mesh, std::move(face_surface)));
   objects_.push_back(std::move(o));
   return index;
 }
@@ -99,8 +99,14 @@ int scene::add_object(scene_object o) {
 int scene::add_detector(irradiance_detector d) {
   const int index = int(detectors_.size());
   surfaces_.push_back({-1, -1, -1, index, d.id});
-  const triangle_mesh m = d.mesh();
-  attach(m, std::vector<int32_t>(m.triangles.size(), int32_t(surfaces_.size() - 1)));
+  detector_surface_.push_back(int(surfaces_.size() - 1));
+  if (d.receiver) {
+    detector_geom_.push_back(-1);  // counts at object faces only
+  } else {
+    const triangle_mesh m = d.mesh();
+    detector_geom_.push_back(int(attach(m, std::vector<int32_t>(m.triangles.size(), int32_t(surfaces_.size() - 1)))));
+  }
+  masks_.push_back(std::make_unique<detector_mask_filter>(detector_mask_filter{detector_locator(d), {}}));
   detectors_.push_back(std::move(d));
   return index;
 }
@@ -173,7 +179,7 @@ void mark_sharp(const std::vector<vec3f>& verts, const std::vector<std::array<ui
 
 void scene::mark_sharp_faces(geometry_record& rec) { mark_sharp(rec.vertices, rec.triangles, rec.sharp); }
 
-void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface) {
+unsigned scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface) {
   geometry_record rec;
   rec.vertices.reserve(mesh.positions.size() + 1);  // + Embree's padding, below
   for (const vec3& p : mesh.positions) rec.vertices.push_back(p.cast<float>());
@@ -193,6 +199,7 @@ void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface)
     const double edge[3] = {(c - b).norm(), (c - a).norm(), (b - a).norm()};
     for (int k = 0; k < 3; ++k) ti.h[k] = edge[k] > 0.0 ? float(area2 / edge[k]) : 0.0f;
     ti.surface = face_surface[f];
+    ti.attach = -1;
     rec.min_altitude = std::min(rec.min_altitude, double(std::min({ti.h[0], ti.h[1], ti.h[2]})));
     if (f == 0) rec.uniform_surface = ti.surface;
     if (ti.surface != rec.uniform_surface) rec.uniform_surface = -1;
@@ -215,11 +222,10 @@ void scene::attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface)
   rtcReleaseGeometry(g);
   if (id != geometries_.size()) throw std::logic_error("Embree geometry ids are not sequential");
   geometries_.push_back(std::move(rec));
+  return id;
 }
 
 void scene::commit() {
-  rtcCommitScene(rtc_scene_);
-  committed_ = true;
   bounds_ = Eigen::AlignedBox3d();
   object_area_ = 0.0;
   for (const auto& o : objects_) {
@@ -227,10 +233,14 @@ void scene::commit() {
     object_area_ += surface_area(o.mesh);
   }
   for (const auto& d : detectors_) {
+    if (d.receiver) continue;  // on object faces: no surface of its own
     for (const vec3& p : d.mesh().positions) bounds_.extend(p);
     object_area_ += d.area_mm2();
   }
   for (const auto& src : sources_) bounds_.extend(src->reference_point());
+  attach_faces();
+  rtcCommitScene(rtc_scene_);
+  committed_ = true;
   // Solids whose (slightly grown) boxes meet may share faces: only then look for coincident hits.
   std::vector<Eigen::AlignedBox3d> boxes;
   for (const auto& o : objects_) {
@@ -334,14 +344,17 @@ bool scene::trace(RTCRayHit& rh, RTCIntersectContext& ctx, ray_hit& hit) const {
 
   // Fastest: one surface for the whole mesh, no sharp edge near, and t accurate enough that
   // the point is within a quarter offset of the plane. Touches no per-triangle memory.
-  if (g.uniform_surface >= 0 && t_err * std::abs(df.dot(hit.ng)) <= 0.5 * margin * df.norm() &&
+  if (g.uniform_surface >= 0 && !g.has_attachments &&
+      t_err * std::abs(df.dot(hit.ng)) <= 0.5 * margin * df.norm() &&
       (!sharp || b_min * g.min_altitude >= safe)) {
     hit.surface = g.uniform_surface;
+    hit.attach = -1;
     return true;
   }
   // Otherwise one cache line per triangle: surface id, plane and altitudes.
   const triangle_info& ti = g.info[rh.hit.primID];
   hit.surface = ti.surface;
+  hit.attach = ti.attach;
   // Onto the plane, in double, with the normal its offset was computed with (Embree's float
   // normal and a double plane offset disagree by up to 5e-4 mm at 300 mm from the origin).
   hit.ng = vec3(ti.n[0], ti.n[1], ti.n[2]);
@@ -377,6 +390,19 @@ bool scene::trace(RTCRayHit& rh, RTCIntersectContext& ctx, ray_hit& hit) const {
       for (int j = 0; j < 3; ++j) dist[j] += step * inward[k].dot(inward[j]);
     }
   return true;
+}
+
+ray_hit scene::face_hit(unsigned geom, unsigned prim, const vec3& p) const {
+  const triangle_info& ti = geometries_[geom].info[prim];
+  ray_hit h;
+  h.t = 0.0;
+  h.ng = vec3(ti.n[0], ti.n[1], ti.n[2]);
+  h.p = p - (h.ng.dot(p) - ti.d) * h.ng;
+  h.surface = ti.surface;
+  h.geom = geom;
+  h.prim = prim;
+  h.attach = ti.attach;
+  return h;
 }
 
 bool scene::intersect(const vec3& o, const vec3& d, ray_hit& hit, double tfar) const {

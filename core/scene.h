@@ -8,11 +8,14 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "core/camera.h"
+#include "core/coincident_mask.h"
 #include "core/detector.h"
+#include "core/face_attachments.h"
 #include "core/far_field.h"
 #include "core/entrance_port.h"
 #include "core/material.h"
@@ -54,6 +57,14 @@ struct ray_hit {
   int surface;
   unsigned geom;  // Embree geometry id
   unsigned prim;  // triangle within it
+  int attach = -1;  // the triangle's attachment list (core/face_attachments.h), or -1
+};
+
+// A detector that cannot be traced as placed (it overlaps another, or crosses faces it does
+// not lie on): the spec reader names its entry.
+struct detector_placement_error : std::invalid_argument {
+  detector_placement_error(int d, const std::string& what) : std::invalid_argument(what), detector(d) {}
+  int detector;
 };
 
 inline constexpr int max_media_depth = 8;
@@ -79,6 +90,14 @@ struct media_stack {
   }
 };
 
+// Where a detector lies on faces, with its frame: what the Embree filter on the detector's
+// own triangles needs to reject their hits there (core/face_attachments.cpp).
+struct detector_mask_filter {
+  detector_locator locator;
+  coincident_mask mask;
+  double tolerance = 0.0;  // how close to a face it must lie to count as on it (mm)
+};
+
 class scene {
  public:
   scene();
@@ -101,9 +120,13 @@ class scene {
   // the faces' normals point to (front) or the other. Returns the source index.
   int add_surface_emitter(int object, int role, bool front, double flux_lm);
   int add_camera(luminance_camera c);
-  // Builds the Embree BVH and resolves which media each source starts in.
+  // Builds the Embree BVH and resolves which media each source starts in; finds the detectors
+  // lying on faces and attaches them and the receivers to the faces (core/face_attachments.h).
+  // Throws detector_placement_error for a detector it cannot place.
   void commit();
 
+  // The hit record of point p on triangle prim of geometry geom (projected onto its plane).
+  ray_hit face_hit(unsigned geom, unsigned prim, const vec3& p) const;
   // Nearest hit along o + t d, t in (0, tfar). Returns false on a miss.
   bool intersect(const vec3& o, const vec3& d, ray_hit& hit,
                  double tfar = std::numeric_limits<double>::infinity()) const;
@@ -138,6 +161,20 @@ class scene {
   const std::vector<entrance_port>& entrances() const { return entrances_; }
   const std::vector<std::unique_ptr<source>>& sources() const { return sources_; }
   const std::vector<luminance_camera>& cameras() const { return cameras_; }
+  // Attachments of the faces to detectors and receivers (core/face_attachments.h).
+  const attachment_list& attachment_list_at(int list) const { return attachment_lists_[size_t(list)]; }
+  const face_attachment* attachments(int list) const {
+    return attachments_.data() + attachment_lists_[size_t(list)].first;
+  }
+  // Where detector d lies on object faces (empty for most), and its surface record.
+  const coincident_mask& detector_mask(size_t d) const { return masks_[d]->mask; }
+  const detector_locator& detector_frame(size_t d) const { return masks_[d]->locator; }
+  int detector_surface(size_t d) const { return detector_surface_[d]; }
+  // How close to a face detector d must lie to count as on it (mm): 64 float ulps of its
+  // largest coordinate, four times the offset of new rays off a surface (offset_distance),
+  // which would skip a detector closer than that (2.3 um at 300 mm); far below any
+  // engineering distance.
+  double face_tolerance(size_t d) const { return masks_[d]->tolerance; }
   // Axis-aligned bounds of all geometry (mm) and the total area of object surfaces (mm^2).
   Eigen::AlignedBox3d bounds() const { return bounds_; }
   double object_area_mm2() const { return object_area_; }
@@ -159,10 +196,13 @@ class scene {
     float n[3];      // unit winding normal
     float h[3];      // altitude onto the edge opposite vertex k (mm)
     int32_t surface;
+    int32_t attach;  // attachment list, or -1
   };
+  static_assert(sizeof(triangle_info) == 40, "one triangle's record stays within 40 bytes");
   struct geometry_record {
     std::vector<triangle_info> info;  // per triangle
     int32_t uniform_surface = -1;     // the surface of every face, or -1 if they differ
+    bool has_attachments = false;     // some face carries detectors or receivers
     // Faces with an edge where the surface turns sharply (> 10 degrees): only there can a hit
     // just outside the triangle put the offset origin behind the neighbouring face. A bitset,
     // small enough to stay in cache.
@@ -172,7 +212,8 @@ class scene {
     std::vector<vec3f> vertices;  // Embree's vertex buffer (shared), plus one padding vertex
     std::vector<std::array<uint32_t, 3>> triangles;  // Embree's index buffer (shared)
   };
-  void attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface);
+  unsigned attach(const triangle_mesh& mesh, std::vector<int32_t> face_surface);
+  void attach_faces();  // core/face_attachments.cpp
   bool trace(RTCRayHit& rh, RTCIntersectContext& ctx, ray_hit& hit) const;
   static void mark_sharp_faces(geometry_record& rec);
 
@@ -194,6 +235,13 @@ class scene {
   Eigen::AlignedBox3d bounds_;
   double object_area_ = 0.0;
   std::vector<geometry_record> geometries_;  // indexed by Embree geomID
+  std::vector<unsigned> object_geom_;         // Embree geometry of each object
+  std::vector<int> detector_geom_;            // of each detector (-1: a receiver)
+  std::vector<int> detector_surface_;         // surface record of each detector
+  std::vector<face_attachment> attachments_;
+  std::vector<attachment_list> attachment_lists_;
+  std::vector<std::unique_ptr<detector_mask_filter>> masks_;  // per detector
+
   mutable std::once_flag regions_once_;
   mutable surface_regions regions_;
 };

@@ -219,7 +219,17 @@ design load_design_from_text(const std::string& text, const std::string& file,
   // lightguide optimize reads this block (cli/optimize_spec.h); run ignores it, validate checks it.
   root.has("optimize");
   report_unknown_keys(*ctx);
-  d.scn->commit();
+  try {
+    d.scn->commit();
+  } catch (const detector_placement_error& e) {
+    // The spec entry of the detector (its index in the list counts cameras and far fields).
+    std::string at = "/detectors";
+    const json& list = root.value()["detectors"];
+    const std::string& id = d.scn->detectors()[size_t(e.detector)].id;
+    for (size_t i = 0; i < list.size(); ++i)
+      if (list[i].is_object() && list[i].value("id", "") == id) at += "/" + std::to_string(i);
+    throw spec_error(file, at, e.what());
+  }
   d.resolved = ctx->resolved;
   d.inputs = ctx->inputs;
   d.warnings = scene_warnings(*d.scn);

@@ -103,14 +103,14 @@ class forward_integrator final : public integrator {
       de.estimator = "histogram";
       de.cells.width = det.nx;
       de.cells.height = det.ny;
-      const double flux = s_.total_flux_lm(), lux = flux / (det.cell_area_mm2() * 1e-6);
+      const double flux = s_.total_flux_lm();
       std::vector<double> per_batch(static_cast<size_t>(B), 0.0), in_cell(static_cast<size_t>(B), 0.0);
       for (int k = 0; k < c.cells; ++k) {
         for (int b = 0; b < B; ++b) {
           in_cell[size_t(b)] = double(c.counts[size_t(b) * c.cells + size_t(k)]);
           per_batch[size_t(b)] += in_cell[size_t(b)];
         }
-        de.cells.pixels.push_back(from_batches(in_cell, lux));
+        de.cells.pixels.push_back(from_batches(in_cell, flux * det.lux_per_lm(k)));
       }
       de.flux_lm = from_batches(per_batch, flux);
       double m = 0.0;

@@ -522,7 +522,7 @@ class merging_integrator final : public integrator {
       const point_ref ref = layout_.locate(q);
       const auto& det = s_.detectors()[ref.index];
       if (auto_) {
-        const double lux_per_photon = photon_flux / (det.cell_area_mm2() * 1e-6);
+        const double lux_per_photon = photon_flux * det.lux_per_lm(ref.local);
         const double H = double(cell_counts[q].load(std::memory_order_relaxed)) * lux_per_photon;
         cell_hist_.add(q, r, H);
         double v = H;
@@ -680,10 +680,10 @@ class merging_integrator final : public integrator {
     for (size_t d = 0; d < s_.detectors().size(); ++d) {
       if (path_on_[d] == 0.0) continue;
       const size_t first = layout_.detector_offset(d), cells = size_t(s_.detectors()[d].cell_count());
-      const double lux_per_photon =
-          s_.total_flux_lm() / double(pass_photons_) / (s_.detectors()[d].cell_area_mm2() * 1e-6);
       double share = 0.0;
       for (size_t q = first; q < first + cells; ++q) {
+        const double lux_per_photon = s_.total_flux_lm() / double(pass_photons_) *
+                                      s_.detectors()[d].lux_per_lm(int(q - first));
         // Poisson floor for the histogram: a cell that saw few photons has at least their noise.
         const double mh = cell_hist_.mean(q);
         double vh = cell_hist_.effective_variance(q), vp = cell_path_.effective_variance(q);

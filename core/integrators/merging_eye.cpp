@@ -78,6 +78,7 @@ eye_record trace_camera_sample(const scene& s, const eye_tracer_settings& st, si
       o = scene::offset_origin(h.p, h.ng, d);
       continue;
     }
+    if (h.attach >= 0 && absorbing_layer(s, h, cos_d < 0.0 ? 1 : -1)) return e;
     if (sf.emitter >= 0 && (cos_d < 0.0) == sf.emit_front) emission(sf.emitter, cur, 1.0);
 
     const surface_crossing cr = resolve_crossing(s, h, o, d, media);
@@ -157,6 +158,8 @@ eye_record trace_camera_sample(const scene& s, const eye_tracer_settings& st, si
     beta *= es.weight;
     if (es.transmitted) media = cr.after;
     d = es.dir;
+    // An absorbing detector lying on the face on the side the path leaves into.
+    if (h.attach >= 0 && absorbing_layer(s, h, d.dot(h.ng) > 0.0 ? 1 : -1)) return e;
     o = scene::offset_origin(h.p, h.ng, d);
     // Photons with as many specular vertices before the merge are merged with weight 1.
     if (merged && suffix_depth >= st.max_depth) return e;

@@ -61,8 +61,9 @@ class point_layout {
 
   // Detector flux (lm) from cells in lux.
   estimate flux(const replicate_stats& st, size_t d, double confidence) const {
-    const double cell_m2 = s_.detectors()[d].cell_area_mm2() * 1e-6;
-    return to_estimate(st.combination(offsets_[d], offsets_[d + 1], [&](size_t) { return cell_m2; },
+    const irradiance_detector& det = s_.detectors()[d];
+    return to_estimate(st.combination(offsets_[d], offsets_[d + 1],
+                                      [&](size_t k) { return det.cell_area_mm2(int(k - offsets_[d])) * 1e-6; },
                                       confidence));
   }
   estimate mean(const replicate_stats& st, size_t group, double confidence) const {

@@ -73,7 +73,7 @@ TEST(axial_emission, cell_errors_add_in_quadrature) {
   for (estimate& e : cells) e = {1000.0 * U(rng), 30.0 * U(rng)};
   const axial_emission a = axial_emission_from_cells(d, cells);
   ASSERT_EQ(a.lm_per_m.size(), size_t(d.nx));
-  const double cell_m2 = 1e-6 * d.cell_area_mm2(), band_m = 1e-3 * d.width / d.nx;
+  const double cell_m2 = 1e-6 * d.cell_area_mm2(0), band_m = 1e-3 * d.width / d.nx;
   for (int ix = 0; ix < d.nx; ++ix) {
     double f = 0.0, var = 0.0;
     for (int iy = 0; iy < d.ny; ++iy) {

@@ -38,8 +38,9 @@ fs::path floor_spec(const fs::path& dir, const std::vector<std::string>& ids, ui
             {"sources", {{{"type", "point"}, {"flux_lm", 1000}, {"position", {0, 0, 100}}}}},
             {"detectors", json::array()},
             {"solver", {{"method", "forward"}, {"photons", photons}, {"seed", 3}}}};
-  for (const auto& id : ids)
-    j["detectors"].push_back({{"id", id}, {"type", "irradiance_plane"}, {"center", {0, 0, 0}},
+  // Each a millimetre below the one before: absorbing detectors cannot share a place.
+  for (size_t i = 0; i < ids.size(); ++i)
+    j["detectors"].push_back({{"id", ids[i]}, {"type", "irradiance_plane"}, {"center", {0, 0, -double(i)}},
                               {"normal", {0, 0, 1}}, {"size", {400, 400}}, {"cells", {10, 10}}});
   fs::create_directories(dir);
   write_text(dir / name, j.dump(2));

@@ -160,7 +160,7 @@ TEST(cylinder_detector, sppm_irradiance_matches_the_closed_form) {
   double total = 0.0;
   const auto& cells = r.detectors[0].cells.pixels;
   for (int k = 0; k < d.cell_count(); ++k) {
-    const double exact = p[size_t(k)] * flux * 1e6 / d.cell_area_mm2();
+    const double exact = p[size_t(k)] * flux * 1e6 / d.cell_area_mm2(0);
     total += p[size_t(k)] * flux;
     EXPECT_LE(std::abs(cells[size_t(k)].value - exact), z * cells[size_t(k)].stderr_)
         << "cell " << k << ": sppm " << cells[size_t(k)].value << " +- "

@@ -180,11 +180,11 @@ TEST(point_source, irradiance_on_absorbing_plane_follows_inverse_square_cosine_l
   }
   // Irradiance of the cell under the source (x in [0, 5), y in [-5, 0)) against E = I/h^2.
   const int under = 7 * floor.nx + 12;
-  const double e_cell = r.detectors[0].cell_total(under) * r.photon_flux_lm / floor.cell_area_mm2();
+  const double e_cell = r.detectors[0].cell_total(under) * r.photon_flux_lm / floor.cell_area_mm2(0);
   std::printf(
       "[ point source ] worst |z| = %.2f (bound %.2f); E under source %.5f lm/mm^2, "
       "cell mean %.5f, I/h^2 = %.5f\n",
-      worst, z, e_cell, flux * p_floor[under] / floor.cell_area_mm2(),
+      worst, z, e_cell, flux * p_floor[under] / floor.cell_area_mm2(0),
       flux / (4 * pi) / (20.0 * 20.0));
 }
 
