@@ -48,20 +48,26 @@ detector_stats reduce_detector(const irradiance_detector& d, const detector_coun
   double sum = 0.0;
   s.min_lux = HUGE_VAL;
   s.max_lux = -HUGE_VAL;
+  int defined = 0;
   for (int k = 0; k < c.cells; ++k) {
+    if (!(d.cell_area_mm2(k) > 0.0)) {  // a receiver's cell without faces: no illuminance
+      s.cell_lux[k] = undefined_cell();
+      continue;
+    }
     for (int b = 0; b < B; ++b) cell_batches[b] = c.counts[size_t(b) * c.cells + k];
     s.cell_lux[k] = batch_estimate(cell_batches, r.batch_photons, total_flux_lm, d.lux_per_lm(k), confidence);
     sum += s.cell_lux[k].value;
     s.min_lux = std::min(s.min_lux, s.cell_lux[k].value);
     s.max_lux = std::max(s.max_lux, s.cell_lux[k].value);
+    ++defined;
   }
-  s.mean_lux = c.cells ? sum / c.cells : 0.0;
-  if (!c.cells) s.min_lux = s.max_lux = 0.0;
+  s.mean_lux = defined ? sum / defined : 0.0;
+  if (!defined) s.min_lux = s.max_lux = 0.0;
   return s;
 }
 
 detector_stats detector_from_cells(const std::string& id, std::vector<estimate> cells,
-                                   estimate flux, double total_flux_lm) {
+                                   estimate flux, double total_flux_lm, const irradiance_detector* d) {
   detector_stats s;
   s.id = id;
   s.flux_lm = flux;
@@ -72,12 +78,20 @@ detector_stats detector_from_cells(const std::string& id, std::vector<estimate> 
   s.min_lux = HUGE_VAL;
   s.max_lux = -HUGE_VAL;
   double sum = 0.0;
-  for (const estimate& e : s.cell_lux) {
+  size_t defined = 0;
+  for (size_t k = 0; k < s.cell_lux.size(); ++k) {
+    const estimate& e = s.cell_lux[k];
+    if (d && !(d->cell_area_mm2(int(k)) > 0.0)) {  // a receiver's cell without faces
+      s.cell_lux[k] = undefined_cell();
+      continue;
+    }
     sum += e.value;
     s.min_lux = std::min(s.min_lux, e.value);
     s.max_lux = std::max(s.max_lux, e.value);
+    ++defined;
   }
-  s.mean_lux = sum / double(s.cell_lux.size());
+  s.mean_lux = defined ? sum / double(defined) : 0.0;
+  if (!defined) s.min_lux = s.max_lux = 0.0;
   return s;
 }
 

@@ -2,6 +2,7 @@
 // illuminance, each with a standard error from independent batches.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,15 @@ struct detector_stats {
 // From histogram counts (forward tracer, or the SPPM photons as a cross-check).
 detector_stats reduce_detector(const irradiance_detector& d, const detector_counts& c,
                                const trace_result& r, double total_flux_lm, double confidence = 0.95);
-// From per-cell estimates (sppm, auto, path) and a flux estimate.
+// From per-cell estimates (sppm, auto, path) and a flux estimate. With the detector, a surface
+// receiver's cells that hold no face are undefined (NaN), and min, max and mean skip them.
 detector_stats detector_from_cells(const std::string& id, std::vector<estimate> cells,
-                                   estimate flux_lm, double total_flux_lm);
+                                   estimate flux_lm, double total_flux_lm,
+                                   const irradiance_detector* d = nullptr);
+// A cell without a value (NaN throughout).
+inline estimate undefined_cell() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  return {nan, nan, nan, nan};
+}
 
 }  // namespace lg

@@ -6,16 +6,21 @@
 namespace lg {
 namespace {
 
-// Mean of n cells given by cell(i), with the independent-cells standard error.
+// Mean of the defined ones of n cells given by cell(i) (a surface receiver's cells without
+// faces are undefined), with the independent-cells standard error.
 template <class F>
 estimate mean_of(int n, F cell) {
   double s = 0.0, v = 0.0;
+  int defined = 0;
   for (int i = 0; i < n; ++i) {
     const estimate& e = cell(i);
+    if (!std::isfinite(e.value)) continue;
     s += e.value;
     v += e.stderr_ * e.stderr_;
+    ++defined;
   }
-  return {s / n, std::sqrt(v) / n};
+  if (defined == 0) return {NAN, NAN};
+  return {s / defined, std::sqrt(v) / defined};
 }
 
 // Profile along one axis: along_n positions; cell(i_along, j_across).

@@ -125,7 +125,7 @@ std::string report_html(const run_record& r, const run_report& rep) {
       double lm;
     };
     std::vector<channel> rows = {{"detected", L["detected_lm"].get<double>()}};
-    for (const auto& [k, v] : L["absorbed_by"].items()) rows.push_back({k, v.get<double>()});
+    for (const auto& [k, v] : L["absorbed_by_material"].items()) rows.push_back({k, v.get<double>()});
     for (const char* k : {"escaped", "returned", "terminated"})
       rows.push_back({k, L[std::string(k) + "_lm"].get<double>()});
     const double emitted = L["emitted_lm"].get<double>();
@@ -146,6 +146,30 @@ std::string report_html(const run_record& r, const run_report& rep) {
     h << "<tr><th>emitted</th><th>" << html_number(emitted, lm_format.c_str())
       << "</th><th>100.000</th><th></th></tr>\n</table>\n";
     svg_bar_chart(h, "share of the emitted flux (bars: \u00b11 standard error)", bars, true, 1.0);
+
+    // The same losses by place: which object and role absorbed the light, which surface it
+    // left the scene after, which port it went back out through; largest first.
+    const ledger_places places =
+        ledger_by_place(r.out.photons.ledger, r.surface_names, r.medium_names, r.entrance_names);
+    h << "<h3 id=\"losses-by-place\">Losses by place</h3>\n";
+    if (places.entries.empty()) {
+      not_applicable(h, "no photon was absorbed, escaped or returned.");
+    } else {
+      h << "<p>Absorbed: at an object's role, or in its bulk. Escaped: after the last surface the "
+           "light met (none: it met none). Returned: back out through an entrance port.</p>\n"
+           "<table class=\"ledger\"><tr><th>where</th><th>what</th><th>flux (lm)</th>"
+           "<th>share of emitted (%)</th><th>standard error (%)</th></tr>\n";
+      std::vector<chart_bar> place_bars;
+      for (const ledger_place& p : places.entries) {
+        h << "<tr><td>" << html_breakable(p.where) << "</td><td>" << p.channel << "</td><td>"
+          << html_number(p.fraction * emitted, lm_format.c_str()) << "</td><td>" << html_number(100 * p.fraction, "%.3f")
+          << "</td><td>" << html_number(100 * p.stderr_fraction, "%.3f") << "</td></tr>\n";
+        place_bars.push_back({p.channel + ": " + p.where, p.fraction, p.stderr_fraction});
+      }
+      h << "</table>\n";
+      svg_bar_chart(h, "losses by place, share of the emitted flux (bars: \u00b11 standard error)", place_bars,
+                    true, 1.0);
+    }
   }
 
   // Detectors: metrics and maps.

@@ -36,6 +36,16 @@ std::string estimator_text(const run_record& r, size_t detector) {
   return e;
 }
 
+// What a detector's illuminance is of, for the CSV sidecars.
+std::string illuminance_meaning(const irradiance_detector& d) {
+  if (!d.receiver) return "illuminance (lm/m^2) on the front side";
+  const std::string side = receiver_side_name(d);
+  const std::string from = side == "both" ? "either side" : "the " + side;
+  if (d.measure == attach_kind::incident) return "illuminance (lm/m^2) of the light arriving at the faces from " + from;
+  if (d.measure == attach_kind::exiting) return "exitance (lm/m^2) of the light leaving the faces into " + from;
+  return "flux the faces absorb per their area (lm/m^2), of the light arriving from " + from;
+}
+
 std::string error_source(const run_record& r) {
   if (r.out.method == solver_method::forward)
     return std::to_string(r.out.photons.batches) + " independent photon batches";
@@ -165,12 +175,23 @@ run_report reduce_run(const run_record& r) {
   const bool forward = r.out.method == solver_method::forward;  // analysis reduces the counts
   const double z = normal_quantile(0.5 + 0.5 * r.confidence);
 
-  json absorbed_by = json::object();
+  json absorbed_by_material = json::object();
   for (size_t m = 0; m < L.absorbed_surface.size(); ++m)
-    if (L.absorbed_surface[m]) absorbed_by["surface:" + r.material_names[m]] = L.absorbed_surface[m] * w;
+    if (L.absorbed_surface[m]) absorbed_by_material["surface:" + r.material_names[m]] = L.absorbed_surface[m] * w;
   for (size_t m = 0; m < L.absorbed_bulk.size(); ++m)
-    if (L.absorbed_bulk[m]) absorbed_by["bulk:" + r.medium_names[m]] = L.absorbed_bulk[m] * w;
-  if (L.absorbed_detector_back) absorbed_by["detector_back"] = L.absorbed_detector_back * w;
+    if (L.absorbed_bulk[m]) absorbed_by_material["bulk:" + r.medium_names[m]] = L.absorbed_bulk[m] * w;
+  if (L.absorbed_detector_back) absorbed_by_material["detector_back"] = L.absorbed_detector_back * w;
+  // By place: absorbed at each object's role (and in its bulk), escaped after the last surface
+  // met, returned through each entrance port; each with its binomial standard error.
+  const ledger_places places = ledger_by_place(L, r.surface_names, r.medium_names, r.entrance_names);
+  json absorbed_by = json::object(), absorbed_se = json::object(), escaped_by = json::object(),
+       escaped_se = json::object(), returned_by = json::object(), returned_se = json::object();
+  for (const ledger_place& p : places.entries) {
+    json& v = p.channel == "absorbed" ? absorbed_by : p.channel == "escaped" ? escaped_by : returned_by;
+    json& e = p.channel == "absorbed" ? absorbed_se : p.channel == "escaped" ? escaped_se : returned_se;
+    v[p.where] = p.photons * w;
+    e[p.where] = p.stderr_fraction * L.emitted * w;
+  }
 
   json ledger = {
       {"emitted_lm", L.emitted * w},
@@ -180,6 +201,12 @@ run_report reduce_run(const run_record& r) {
       {"returned_lm", L.returned * w},
       {"terminated_lm", L.terminated * w},
       {"absorbed_by", absorbed_by},
+      {"absorbed_by_stderr", absorbed_se},
+      {"absorbed_by_material", absorbed_by_material},
+      {"escaped_by", escaped_by},
+      {"escaped_by_stderr", escaped_se},
+      {"returned_by", returned_by},
+      {"returned_by_stderr", returned_se},
       {"photons",
        {{"emitted", L.emitted},
         {"detected", L.detected},
@@ -206,6 +233,12 @@ run_report reduce_run(const run_record& r) {
       j["shape"] = "cylinder";
       j["radius_mm"] = d.radius;
     }
+    if (d.receiver) {
+      j["receiver"] = {{"on", d.face_names},
+                       {"measure", receiver_measure_name(d)},
+                       {"side", receiver_side_name(d)},
+                       {"area_mm2", d.area_mm2()}};
+    }
     return j;
   };
   // A uniformity metric's bias: the metric of the cells minus that of the bias-corrected
@@ -228,6 +261,7 @@ run_report reduce_run(const run_record& r) {
     const json& entry = detector_spec_entry(r.resolved_spec, d.id);
     cell_range roi = full_grid(d.nx, d.ny);
     if (entry.contains("uniformity_roi_mm")) roi = roi_cells(d, entry["uniformity_roi_mm"]);
+    roi = receiver_roi(d, roi);
     const json targets = entry.contains("uniformity_targets") ? entry["uniformity_targets"] : json();
     const bool has_photons = t.ledger.emitted > 0;  // not for the path tracer
     detector_stats hist = has_photons ? reduce_detector(d, t.detectors[i], t, r.emitted_lm, r.confidence)
@@ -241,7 +275,7 @@ run_report reduce_run(const run_record& r) {
     if (has_photons) hist_json["photons"] = t.detectors[i].total();
     if (!forward) {
       const detector_estimate& de = r.out.detectors[i];
-      detector_stats s = detector_from_cells(d.id, de.cells.pixels, de.flux_lm, r.emitted_lm);
+      detector_stats s = detector_from_cells(d.id, de.cells.pixels, de.flux_lm, r.emitted_lm, &d);
       json j = detector_json(s, d);
       j["estimator"] = de.estimator;
       if (r.out.method == solver_method::automatic)
@@ -258,7 +292,10 @@ run_report reduce_run(const run_record& r) {
       rep.detectors.push_back(std::move(s));
     } else {
       hist_json["estimator"] = "histogram";
-      uniformity_result u = uniformity_from_batches(t.detectors[i], d.nx, t.batch_photons, roi);
+      std::vector<double> scale;  // a receiver's cells differ in area: illuminance, not counts
+      if (d.receiver)
+        for (int k = 0; k < d.cell_count(); ++k) scale.push_back(d.lux_per_lm(k));
+      uniformity_result u = uniformity_from_batches(t.detectors[i], d.nx, t.batch_photons, roi, scale);
       for (estimate& m : u.metrics) m.error = z * m.stderr_;
       hist_json["uniformity"] = uniformity_json(u, targets);
       if (d.shape == detector_shape::cylinder)
@@ -434,7 +471,8 @@ void write_results(const std::string& dir, const run_record& r, const run_report
     const nlohmann::json cell_columns = {
         column("x_mm", "mm", x_meaning),
         column("y_mm", "mm", y_meaning),
-        column("illuminance_lux", "lx", "illuminance (lm/m^2) on the front side (" + estimator_text(r, i) + ")"),
+        column("illuminance_lux", "lx", illuminance_meaning(d) + " (" + estimator_text(r, i) + ")" +
+                                            (d.receiver ? "; 'undefined' where the cell holds no face" : "")),
         column("stderr_lux", "lx", "standard error of the illuminance's noise, from " + error_source(r)),
         column("bias_lux", "lx", "estimated bias (density estimation only; 0 otherwise)"),
         column("error_lux", "lx", "bound on the absolute error at " + confidence + " confidence")};
@@ -496,7 +534,7 @@ void write_results(const std::string& dir, const run_record& r, const run_report
           base / (d.id + "_grid.csv"), g.str(), title + ": illuminance as a matrix",
           {column("y_mm\\x_mm", "mm", "corner cell; below it, the rows' cell centre y (" + y_meaning + ")"),
            column("x_mm", "mm", "the header row's numbers: the columns' cell centre x (" + x_meaning + ")"),
-           column("illuminance_lux", "lx", "the matrix cells: illuminance (lm/m^2) on the front side (" +
+           column("illuminance_lux", "lx", "the matrix cells: " + illuminance_meaning(d) + " (" +
                                                estimator_text(r, i) + ")")},
           r, grid_facts);
     }

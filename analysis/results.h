@@ -26,6 +26,8 @@ struct run_record {
   nlohmann::json resolved_spec;
   std::vector<std::string> material_names;  // index = material id in the ledger
   std::vector<std::string> medium_names;    // index = medium id in the ledger
+  std::vector<std::string> surface_names;   // index = surface id: "object/role" or a detector id
+  std::vector<std::string> entrance_names;  // index = entrance port
   std::vector<irradiance_detector> detectors;
   std::vector<luminance_camera> cameras;
   std::vector<far_field_detector> far_fields;  // their tallies: out.photons.far_fields

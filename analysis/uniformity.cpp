@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 
 namespace lg {
@@ -36,7 +37,7 @@ struct split_result {
   std::array<bool, uniformity_metric_count> all_zero;  // the metric was 0 in every group
 };
 split_result split_variance(const detector_counts& c, int nx, const cell_range& roi, int g,
-                            std::mt19937_64& rng) {
+                            std::mt19937_64& rng, const std::vector<double>& scale) {
   const int B = c.batches, per = B / g;
   std::vector<int> order(B);
   for (int b = 0; b < B; ++b) order[b] = b;
@@ -53,6 +54,8 @@ split_result split_variance(const detector_counts& c, int nx, const cell_range& 
       for (int j = k * per; j < (k + 1) * per; ++j)
         for (int q = 0; q < c.cells; ++q)
           cells[q] += double(c.counts[size_t(order[j]) * c.cells + q]);
+      if (!scale.empty())
+        for (int q = 0; q < c.cells; ++q) cells[q] *= scale[size_t(q)];
       m[k] = uniformity_metrics(cells, nx, roi);
     }
     for (int i = 0; i < uniformity_metric_count; ++i) {
@@ -269,6 +272,35 @@ cell_range roi_cells(const irradiance_detector& d, const roi_shape& roi) {
   return r;
 }
 
+cell_range receiver_roi(const irradiance_detector& d, cell_range roi) {
+  if (!d.receiver || roi.nx() <= 0 || roi.ny() <= 0) return roi;
+  const double nominal = (d.width / d.nx) * (d.height / d.ny);
+  const auto points = uniformity_points(roi);
+  std::vector<double> share;
+  for (int iy = roi.iy0; iy < roi.iy1; ++iy)
+    for (int ix = roi.ix0; ix < roi.ix1; ++ix) {
+      const double cover = std::clamp(d.cell_area_mm2(iy * d.nx + ix) / nominal, 0.0, 1.0);
+      const double s = roi.share_of(ix, iy) * (cover > 1.0 - share_rounding ? 1.0 : cover);
+      share.push_back(s < share_rounding ? 0.0 : s);
+    }
+  roi.share = std::move(share);
+  // A sample point on a cell that no longer counts moves to the counted cell nearest it.
+  std::array<std::array<int, 2>, 13> moved = points;
+  for (auto& p : moved) {
+    if (roi.counts(p[0], p[1])) continue;
+    const std::array<int, 2> at = p;
+    int best = std::numeric_limits<int>::max();
+    for (int iy = roi.iy0; iy < roi.iy1; ++iy)
+      for (int ix = roi.ix0; ix < roi.ix1; ++ix)
+        if (roi.counts(ix, iy)) {
+          const int dist = (ix - at[0]) * (ix - at[0]) + (iy - at[1]) * (iy - at[1]);
+          if (dist < best) best = dist, p = {ix, iy};
+        }
+  }
+  roi.points = moved;
+  return roi;
+}
+
 cell_range roi_cells(const irradiance_detector& d, const nlohmann::json& roi_mm) {
   return roi_cells(d, roi_from_json(roi_mm));
 }
@@ -304,6 +336,7 @@ uniformity_values uniformity_metrics(const std::vector<double>& cells, int nx,
   for (int iy = roi.iy0; iy < roi.iy1; ++iy)
     for (int ix = roi.ix0; ix < roi.ix1; ++ix) {
       const double v = cells[size_t(iy) * nx + ix], w = roi.share_of(ix, iy);
+      if (w == 0.0) continue;  // outside (a receiver's cell without faces has no value)
       if (roi.counts(ix, iy)) lo = std::min(lo, v), hi = std::max(hi, v);
       sw += w;
       sum += w * v;
@@ -328,19 +361,22 @@ uniformity_values uniformity_metrics(const std::vector<double>& cells, int nx,
 
 uniformity_result uniformity_from_batches(const detector_counts& c, int nx,
                                           const std::vector<uint64_t>& batch_photons,
-                                          const cell_range& roi) {
+                                          const cell_range& roi, const std::vector<double>& scale) {
   uniformity_result u;
   u.roi = roi;
   const int B = c.batches;
   std::vector<double> total(c.cells, 0.0);
   for (int b = 0; b < B; ++b)
     for (int k = 0; k < c.cells; ++k) total[k] += double(c.counts[size_t(b) * c.cells + k]);
-  const uniformity_values full = uniformity_metrics(total, nx, roi);
+  std::vector<double> value = total;
+  if (!scale.empty())
+    for (int k = 0; k < c.cells; ++k) value[size_t(k)] *= scale[size_t(k)];
+  const uniformity_values full = uniformity_metrics(value, nx, roi);
   // Fixed seed: the partitions are part of the estimator, so results stay reproducible.
   std::mt19937_64 rng(0x9e3779b97f4a7c15ull);
-  const split_result half = split_variance(c, nx, roi, 2, rng);
+  const split_result half = split_variance(c, nx, roi, 2, rng, scale);
   const bool quarter_ok = B >= 4;
-  const split_result quarter = quarter_ok ? split_variance(c, nx, roi, 4, rng) : half;
+  const split_result quarter = quarter_ok ? split_variance(c, nx, roi, 4, rng, scale) : half;
   u.uncertainty =
       quarter_ok
           ? "variance of independent half samples, extrapolated from quarter samples (" +
@@ -457,6 +493,35 @@ nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json&
   if (any_target) j["pass"] = all_pass;
   if (!u.warning.empty()) j["warning"] = u.warning;
   return j;
+}
+
+ledger_places ledger_by_place(const photon_ledger& L, const std::vector<std::string>& surfaces,
+                              const std::vector<std::string>& media,
+                              const std::vector<std::string>& entrances) {
+  ledger_places out;
+  if (L.emitted == 0) return out;
+  const double n = double(L.emitted);
+  const auto name = [](const std::vector<std::string>& names, size_t i, const char* what) {
+    return i < names.size() ? names[i] : std::string(what) + " " + std::to_string(i);
+  };
+  std::map<std::pair<std::string, std::string>, uint64_t> counts;  // one entry per name
+  const auto add = [&](const char* channel, const std::string& where, uint64_t count) {
+    if (count) counts[{channel, where}] += count;
+  };
+  for (size_t i = 0; i < L.absorbed_by_surface.size(); ++i)
+    add("absorbed", name(surfaces, i, "surface"), L.absorbed_by_surface[i]);
+  for (size_t i = 0; i < L.absorbed_bulk.size(); ++i) add("absorbed", "bulk:" + name(media, i, "medium"), L.absorbed_bulk[i]);
+  add("absorbed", "detector_back", L.absorbed_detector_back);
+  for (size_t i = 0; i < L.escaped_by.size(); ++i)
+    add("escaped", i == 0 ? std::string("none") : name(surfaces, i - 1, "surface"), L.escaped_by[i]);
+  for (size_t i = 0; i < L.returned_by.size(); ++i) add("returned", name(entrances, i, "port"), L.returned_by[i]);
+  for (const auto& [key, count] : counts) {
+    const double p = double(count) / n;
+    out.entries.push_back({key.first, key.second, double(count), p, std::sqrt(p * (1.0 - p) / n)});
+  }
+  std::stable_sort(out.entries.begin(), out.entries.end(),
+                   [](const ledger_place& a, const ledger_place& b) { return a.photons > b.photons; });
+  return out;
 }
 
 nlohmann::json loss_breakdown_json(const photon_ledger& L,

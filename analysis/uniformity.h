@@ -129,6 +129,11 @@ cell_range roi_cells(const irradiance_detector& d, double x_min, double y_min, d
 // The 13 sample points as (ix, iy) cells of the range; the first 9 are the 9-point set.
 std::array<std::array<int, 2>, 13> uniformity_points(const cell_range& roi);
 
+// A surface receiver's region: each cell's share further scaled by the part of it its faces
+// cover (a cell without faces counts for nothing; one under half covered is out of the
+// min-based metrics), and sample points on cells that count. Other detectors: roi as it is.
+cell_range receiver_roi(const irradiance_detector& d, cell_range roi);
+
 using uniformity_values = std::array<double, uniformity_metric_count>;
 // Metrics of row-major cell values (nx columns) over roi.
 uniformity_values uniformity_metrics(const std::vector<double>& cells, int nx, const cell_range& roi);
@@ -140,10 +145,14 @@ struct uniformity_result {
   std::string warning;      // set when the dimmest ROI cell holds too few photons (forward)
 };
 
-// Forward tracer: from per-batch cell counts (split-sample variance over batches).
+// Forward tracer: from per-batch cell counts (split-sample variance over batches). The metrics
+// are scale-free, so counts serve as illuminance when every cell has one area; cell_scale
+// (row-major over the grid, e.g. a receiver's lux per lumen of each cell) turns them into
+// illuminance otherwise.
 uniformity_result uniformity_from_batches(const detector_counts& c, int nx,
                                           const std::vector<uint64_t>& batch_photons,
-                                          const cell_range& roi);
+                                          const cell_range& roi,
+                                          const std::vector<double>& cell_scale = {});
 // SPPM / path: from cell estimates with standard errors (parametric bootstrap).
 uniformity_result uniformity_from_cells(const std::vector<estimate>& cells, int nx,
                                         const cell_range& roi, uint64_t seed = 1);
@@ -153,6 +162,23 @@ uniformity_result uniformity_from_cells(const std::vector<estimate>& cells, int 
 // [, warning]}.
 // targets is the detector's "uniformity_targets" object (or null).
 nlohmann::json uniformity_json(const uniformity_result& u, const nlohmann::json& targets);
+
+// The ledger by place, largest first: absorbed at each surface (its "object/role" name), in each
+// medium ("bulk:" + its object), at detectors' backs ("detector_back"); escaped after the
+// last surface each photon met ("none": it met none); returned through each entrance port.
+// Standard errors binomial, sqrt(p (1 - p) / N) of the fraction p of N emitted photons.
+struct ledger_place {
+  std::string channel;  // "absorbed", "escaped" or "returned"
+  std::string where;
+  double photons = 0.0;
+  double fraction = 0.0, stderr_fraction = 0.0;
+};
+struct ledger_places {
+  std::vector<ledger_place> entries;  // nonzero ones, largest first (ties: channel, name)
+};
+ledger_places ledger_by_place(const photon_ledger& L, const std::vector<std::string>& surfaces,
+                              const std::vector<std::string>& media,
+                              const std::vector<std::string>& entrances);
 
 // Loss breakdown: fraction of the emitted photons per ledger channel with its binomial
 // standard error sqrt(p (1 - p) / N) (photons are independent). Channel names as in

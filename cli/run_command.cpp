@@ -86,6 +86,22 @@ void print_table(const run_record& r, const run_report& rep, const std::string& 
                    "+ absorbed " + lm("absorbed_lm"), "+ escaped " + lm("escaped_lm"),
                    "+ returned " + lm("returned_lm"), "+ terminated " + lm("terminated_lm")},
                   width, "  ", "    ");
+    // Where the light that was not detected went, largest first.
+    const ledger_places places =
+        ledger_by_place(r.out.photons.ledger, r.surface_names, r.medium_names, r.entrance_names);
+    if (!places.entries.empty()) {
+      const double emitted = L["emitted_lm"].get<double>();
+      std::vector<std::vector<std::string>> rows{{"lost at", "as", "lm", "share"}};
+      constexpr size_t shown = 8;
+      for (size_t i = 0; i < places.entries.size() && i < shown; ++i) {
+        const ledger_place& p = places.entries[i];
+        rows.push_back({p.where, p.channel, number_text(p.fraction * emitted, "%.4g"),
+                        number_text(100.0 * p.fraction, "%.2f") + "±" + number_text(100.0 * p.stderr_fraction, "%.2f") + "%"});
+      }
+      print_fitted_table(stdout, rows, width);
+      if (places.entries.size() > shown)
+        std::printf("  (%zu more places in summary.json's ledger)\n", places.entries.size() - shown);
+    }
   }
   const int conf = int(std::lround(100.0 * r.confidence));
   if (!rep.detectors.empty()) {
@@ -133,8 +149,9 @@ json checkpoint_meta(const run_options& o, const design& d, const std::string& s
   for (const std::string& f : d.inputs)
     inputs.push_back({{"file", std::filesystem::absolute(f).lexically_normal().string()},
                       {"fingerprint", file_fingerprint(f)}});
-  // Format 4: the path and auto states carry the lens guide (core/primary_guide.h).
-  json m{{"format", 4},
+  // Format 4: the path and auto states carry the lens guide (core/primary_guide.h). Format 5:
+  // the ledger's places (absorbed, escaped and returned by surface and port).
+  json m{{"format", 5},
          {"spec", spec_path},
          {"spec_as_given", spec_as_given},
          {"spec_fingerprint", file_fingerprint(spec_path)},
@@ -156,7 +173,7 @@ checkpoint_file prepare_resume(run_options& o, std::string& spec_as_given) {
   const json& m = c.meta;
   const std::string where = checkpoint_path(o.resume);
   try {
-    if (m.at("format").get<int>() != 4)
+    if (m.at("format").get<int>() != 5)
       throw checkpoint_error(where + ": written by another version of lightguide; run it afresh");
     o.spec = m.at("spec").get<std::string>();
     spec_as_given = m.at("spec_as_given").get<std::string>();
@@ -325,6 +342,8 @@ int run_command(run_options o) {
   }
   rec.material_names = d.scn->material_names();
   for (const auto& m : d.scn->media()) rec.medium_names.push_back(m.name);
+  for (const auto& s : d.scn->surfaces()) rec.surface_names.push_back(s.name);
+  for (const auto& p : d.scn->entrances()) rec.entrance_names.push_back(p.name);
   rec.detectors = d.scn->detectors();
   rec.cameras = d.scn->cameras();
   rec.far_fields = d.scn->far_fields();

@@ -98,6 +98,9 @@ void write_tallies(byte_writer& w, const trace_result& r) {
     w.u64(r.angular.size());
     for (const detector_counts& a : r.angular) w.u64s(a.counts);
   }
+  w.u64s(l.absorbed_by_surface);
+  w.u64s(l.escaped_by);
+  w.u64s(l.returned_by);
 }
 
 trace_result read_tallies(byte_reader& in, const trace_result& like) {
@@ -147,7 +150,13 @@ trace_result read_tallies(byte_reader& in, const trace_result& like) {
       a.counts = std::move(v);
     }
   }
-  if (!l.closes()) throw checkpoint_error("checkpoint ledger does not close");
+  for (auto [into, what] : {std::pair{&l.absorbed_by_surface, "absorbed_by_surface"},
+                            std::pair{&l.escaped_by, "escaped_by"}, std::pair{&l.returned_by, "returned_by"}}) {
+    v = in.u64s();
+    same_size(v, *into, what);
+    *into = std::move(v);
+  }
+  if (!l.closes() || !l.places_close()) throw checkpoint_error("checkpoint ledger does not close");
   return r;
 }
 

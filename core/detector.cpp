@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/receiver_layout.h"
 #include "core/shapes.h"
 
 namespace lg {
@@ -60,6 +61,15 @@ vec3 irradiance_detector::front_normal(double, double y) const {
 }
 
 triangle_mesh irradiance_detector::mesh() const {
+  if (receiver) {  // the parts of its faces it counts at
+    triangle_mesh m;
+    if (pieces)
+      for (const receiver_pieces::piece& p : pieces->pieces) {
+        const size_t a = m.add_vertex(p.a), b = m.add_vertex(p.b), c = m.add_vertex(p.c);
+        m.add_triangle(a, b, c);
+      }
+    return m;
+  }
   if (shape == detector_shape::plane) return make_rectangle(center, normal, up, width, height);
   triangle_mesh m;
   const int f = facets();
@@ -79,8 +89,22 @@ triangle_mesh irradiance_detector::mesh() const {
   return m;
 }
 
+const char* receiver_measure_name(const irradiance_detector& d) {
+  return d.measure == attach_kind::incident ? "incident" : d.measure == attach_kind::exiting ? "exiting" : "absorbed";
+}
+
+std::string receiver_side_name(const irradiance_detector& d) {
+  if (d.side == 0) return "both";
+  return d.solid_faces ? (d.side > 0 ? "outside" : "inside") : (d.side > 0 ? "front" : "back");
+}
+
 std::string irradiance_detector::to_string() const {
   char b[256];
+  if (receiver) {
+    std::snprintf(b, sizeof b, "surface_receiver[%s, %s, side %s, %zu roles, %d x %d cells]", id.c_str(),
+                  receiver_measure_name(*this), receiver_side_name(*this).c_str(), faces.size(), nx, ny);
+    return b;
+  }
   if (shape == detector_shape::cylinder)
     std::snprintf(b, sizeof b, "cylinder_surface[%s, r %g x %g mm, %d x %d cells, %s]",
                   id.c_str(), radius, width, nx, ny, absorbing ? "absorbing" : "virtual");

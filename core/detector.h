@@ -56,7 +56,9 @@ struct irradiance_detector {
   bool receiver = false;
   attach_kind measure = attach_kind::incident;  // incident, exiting or absorbed
   int8_t side = 0;  // of the faces' winding normals: +1, -1, 0 both (core/face_attachments.h)
+  bool solid_faces = false;  // the faces bound solids (sides outside / inside, else front / back)
   std::vector<std::pair<int, int>> faces;  // (object, role) pairs it counts at
+  std::vector<std::string> face_names;     // the same as "object/role"
   std::vector<double> face_area_mm2;       // per cell: the faces' area inside it
   std::shared_ptr<const receiver_pieces> pieces;  // the faces' parts in each cell
 
@@ -93,13 +95,17 @@ struct irradiance_detector {
   // The point of the (tessellated) surface at local (x, y), and its unit normal on the front.
   vec3 surface_point(double x, double y) const;
   vec3 front_normal(double x, double y) const;
-  // The surface as triangles with normals on the front side.
+  // The surface as triangles with normals on the front side (a receiver: its faces' parts).
   triangle_mesh mesh() const;
   std::string to_string() const;
 
  private:
   double facet_mid_azimuth(double y) const;  // cylinder: centre azimuth of the facet at arc y
 };
+
+// A surface receiver's measure and side as the spec names them ("incident", "outside", ...).
+const char* receiver_measure_name(const irradiance_detector& d);
+std::string receiver_side_name(const irradiance_detector& d);
 
 // A detector's frame resolved once, so the photon loop finds a hit's cell without building
 // frames or calling virtual functions.

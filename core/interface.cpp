@@ -17,7 +17,7 @@ surface_crossing resolve_crossing(const scene& s, const ray_hit& h, const vec3& 
                                   const media_stack& media) {
   const surface& sf = s.surfaces()[h.surface];
   const double cos_d = d.dot(h.ng);  // < 0: arriving on the side the normal points to
-  surface_crossing c{{d, cos_d < 0.0 ? h.ng : vec3(-h.ng), 1.0, 1.0}, sf.material, media};
+  surface_crossing c{{d, cos_d < 0.0 ? h.ng : vec3(-h.ng), 1.0, 1.0}, sf.material, h.surface, media};
   if (sf.solid < 0) return c;
 
   const auto& mediums = s.media();
@@ -34,7 +34,10 @@ surface_crossing resolve_crossing(const scene& s, const ray_hit& h, const vec3& 
       const surface& s2 = s.surfaces()[h2.surface];
       if (s2.solid >= 0 && s2.solid != sf.solid) {
         cross(c.after, s2.solid, d.dot(h2.ng) < 0.0);
-        if (!s.materials()[s2.material]->is_dielectric()) c.material = s2.material;  // opaque wins
+        if (!s.materials()[s2.material]->is_dielectric()) {  // opaque wins
+          c.material = s2.material;
+          c.surface = h2.surface;
+        }
       }
     }
   }

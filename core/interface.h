@@ -9,6 +9,7 @@ namespace lg {
 struct surface_crossing {
   interaction it;      // direction, facing normal, n1 (arriving side), n2 (beyond)
   int material;        // the material that decides reflection/transmission
+  int surface;         // the surface record whose material that is (the ledger books there)
   media_stack after;   // media the ray is in if it crosses
 };
 

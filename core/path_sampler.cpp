@@ -1,6 +1,7 @@
 #include "core/path_sampler.h"
 
 #include "core/interface.h"
+#include "core/receiver_layout.h"
 #include "core/sampling.h"
 
 namespace lg {
@@ -28,6 +29,17 @@ path_sampler::path_sampler(const scene& s, int max_depth) : s_(s), max_depth_(ma
       }
     }
     layer_media_.push_back(layer);
+    std::vector<side_media> sides;
+    if (d.receiver)
+      for (const receiver_pieces::piece& pc : d.pieces->pieces) {
+        bool seen = false;
+        for (const side_media& sm : sides) seen = seen || sm.geom == pc.geom;
+        if (seen) continue;
+        const ray_hit h = s.face_hit(pc.geom, pc.prim, (pc.a + pc.b + pc.c) / 3.0);
+        const double off = 8.0 * scene::offset_distance(h.p);
+        sides.push_back({pc.geom, s.media_at(h.p + off * h.ng), s.media_at(h.p - off * h.ng)});
+      }
+    receiver_media_.push_back(std::move(sides));
   }
   for (const auto& c : s.cameras()) {
     camera_media_.push_back(s.media_at(c.position));
@@ -60,6 +72,7 @@ std::vector<media_stack> path_sampler::detector_media(size_t i) const {
   // stack when they all agree, else one per cell (at its centre) for a detector that passes
   // through solids.
   const irradiance_detector& d = s_.detectors()[i];
+  if (d.receiver) return {media_stack{}};  // samples its faces' sides (receiver_sample)
   const coincident_mask& m = s_.detector_mask(i);
   const auto media_at = [&](double x, double y, bool& on_face) {
     const Eigen::Vector2d q = s_.detector_frame(i).local(d.surface_point(x, y));
@@ -103,8 +116,46 @@ bool path_sampler::face_under(size_t d, const vec3& p, ray_hit& h) const {
   return s_.surfaces()[size_t(h.surface)].detector < 0;
 }
 
+double path_sampler::receiver_sample(size_t d, int cell, sample_stream& u, uint64_t& segments) const {
+  const irradiance_detector& det = s_.detectors()[d];
+  const receiver_pieces& P = *det.pieces;
+  const uint32_t first = P.cell_first[size_t(cell)], last = P.cell_first[size_t(cell) + 1];
+  if (first == last) return 0.0;  // no face in the cell
+  // A point uniform on the faces in the cell: a piece by its area, then a point in it.
+  double x = u.get1d() * det.face_area_mm2[size_t(cell)];
+  uint32_t i = first;
+  while (i + 1 < last && x >= P.pieces[i].area) x -= P.pieces[i++].area;
+  const receiver_pieces::piece& pc = P.pieces[i];
+  auto [b1, b2] = u.get2d();
+  if (b1 + b2 > 1.0) b1 = 1.0 - b1, b2 = 1.0 - b2;
+  const ray_hit h = s_.face_hit(pc.geom, pc.prim, pc.a + b1 * (pc.b - pc.a) + b2 * (pc.c - pc.a));
+  // Both sides: one at random, counted twice.
+  int side = det.side;
+  double weight = 1.0;
+  if (side == 0) {
+    side = u.get1d() < 0.5 ? 1 : -1;
+    weight = 2.0;
+  }
+  const vec3 n = double(side) * h.ng;  // into the side counted
+  media_stack media;
+  for (const side_media& sm : receiver_media_[d])
+    if (sm.geom == pc.geom) media = side > 0 ? sm.plus : sm.minus;
+  const auto [u1, u2] = u.get2d();
+  if (det.measure == attach_kind::incident) {
+    // What arrives at the face from that side: an absorbing detector lying there takes it first.
+    if (absorbing_layer(s_, h, side)) return 0.0;
+    const vec3 dir = frame(n).to_world(sample_cosine_hemisphere(u1, u2)).normalized();
+    const double direct = direct_light(h.p, n, 1.0, u, segments);
+    return weight * (direct + pi * radiance(scene::offset_origin(h.p, n, n), dir, media, false, u, segments));
+  }
+  // What leaves the face into that side: seen from there, looking at the face.
+  const vec3 dir = frame(vec3(-n)).to_world(sample_cosine_hemisphere(u1, u2)).normalized();
+  return weight * pi * radiance(h.p, dir, media, true, u, segments, &h);
+}
+
 double path_sampler::detector_sample(size_t d, int cell, sample_stream& u, uint64_t& segments) const {
   const auto& det = s_.detectors()[d];
+  if (det.receiver) return receiver_sample(d, cell, u, segments);
   const auto [jx, jy] = u.get2d();
   const double x = -0.5 * det.width + (cell % det.nx + jx) * det.width / det.nx;
   const double y = -0.5 * det.height + (cell / det.nx + jy) * det.height / det.ny;

@@ -48,6 +48,12 @@ class path_sampler {
   // The hit on the object face that detector d lies on at p (core/face_attachments.h), if any.
   bool face_under(size_t d, const vec3& p, ray_hit& h) const;
   std::vector<media_stack> detector_media(size_t d) const;
+  // Illuminance of one sample of a surface receiver's cell: a point uniform on the faces in it.
+  double receiver_sample(size_t d, int cell, sample_stream& u, uint64_t& segments) const;
+  struct side_media {
+    unsigned geom;
+    media_stack plus, minus;  // on the side a face's winding normal points to, and the other
+  };
 
   const scene& s_;
   int max_depth_;
@@ -55,6 +61,8 @@ class path_sampler {
   std::vector<std::vector<media_stack>> detector_media_;  // per detector: one, or one per cell
   // Per detector lying on faces: the media on its side of them (empty stack otherwise).
   std::vector<media_stack> layer_media_;
+  // Per surface receiver: the media on either side of its faces, per geometry.
+  std::vector<std::vector<side_media>> receiver_media_;
   std::vector<luminance_camera::frame_axes> camera_axes_;
 };
 

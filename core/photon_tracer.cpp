@@ -25,6 +25,12 @@ uint64_t photon_ledger::absorbed() const {
          absorbed_detector_back;
 }
 
+bool photon_ledger::places_close() const {
+  const auto sum = [](const std::vector<uint64_t>& v) { return std::accumulate(v.begin(), v.end(), uint64_t(0)); };
+  return sum(absorbed_by_surface) == sum(absorbed_surface) && sum(escaped_by) == escaped &&
+         sum(returned_by) == returned;
+}
+
 void photon_ledger::merge(const photon_ledger& o) {
   emitted += o.emitted;
   detected += o.detected;
@@ -34,6 +40,9 @@ void photon_ledger::merge(const photon_ledger& o) {
   absorbed_detector_back += o.absorbed_detector_back;
   for (size_t i = 0; i < absorbed_surface.size(); ++i) absorbed_surface[i] += o.absorbed_surface[i];
   for (size_t i = 0; i < absorbed_bulk.size(); ++i) absorbed_bulk[i] += o.absorbed_bulk[i];
+  for (size_t i = 0; i < absorbed_by_surface.size(); ++i) absorbed_by_surface[i] += o.absorbed_by_surface[i];
+  for (size_t i = 0; i < escaped_by.size(); ++i) escaped_by[i] += o.escaped_by[i];
+  for (size_t i = 0; i < returned_by.size(); ++i) returned_by[i] += o.returned_by[i];
 }
 
 uint64_t detector_counts::total() const {

@@ -36,8 +36,14 @@ struct photon_ledger {
   std::vector<uint64_t> absorbed_surface;  // per material
   std::vector<uint64_t> absorbed_bulk;     // per medium
   uint64_t absorbed_detector_back = 0;     // reached an absorbing detector from behind
+  // Where: absorbed per surface record (object and role: the scene's surfaces()); escaped per
+  // the last object surface the photon met before it left, [0] for none, [1 + s] for surface
+  // s; returned per entrance port.
+  std::vector<uint64_t> absorbed_by_surface, escaped_by, returned_by;
   uint64_t absorbed() const;
   bool closes() const { return emitted == detected + absorbed() + escaped + returned + terminated; }
+  // The breakdowns by place add up to their channels exactly.
+  bool places_close() const;
   void merge(const photon_ledger& o);
 };
 

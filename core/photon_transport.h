@@ -60,6 +60,9 @@ class tracer {
     tallies t;
     t.ledger.absorbed_surface.assign(s_.materials().size(), 0);
     t.ledger.absorbed_bulk.assign(s_.media().size(), 0);
+    t.ledger.absorbed_by_surface.assign(s_.surfaces().size(), 0);
+    t.ledger.escaped_by.assign(s_.surfaces().size() + 1, 0);
+    t.ledger.returned_by.assign(s_.entrances().size(), 0);
     for (const auto& d : s_.detectors())
       t.detectors.push_back({d.cell_count(), st_.batches,
                              std::vector<uint64_t>(size_t(d.cell_count()) * st_.batches, 0)});
@@ -108,6 +111,7 @@ class tracer {
     media_stack media = s_.source_media(si);
     double q = mis ? (source_q_[si] > 0.0 ? source_q_[si] : -1.0) : 0.0;
     vec3 o = e.position, d = e.direction;
+    int last_surface = -1;  // the last object surface met, for the ledger's escaped_by
     const auto& surfaces = s_.surfaces();
     const auto& mediums = s_.media();
     const auto& materials = s_.materials();
@@ -130,12 +134,14 @@ class tracer {
       }
       if (!hit) {
         on_segment(o, d, std::numeric_limits<double>::infinity(), o);
-        for (const entrance_port& port : s_.entrances())
-          if (port.crossed_outward(o, d)) {
+        for (size_t port = 0; port < s_.entrances().size(); ++port)
+          if (s_.entrances()[port].crossed_outward(o, d)) {
             ++t.ledger.returned;
+            ++t.ledger.returned_by[port];
             return;
           }
         ++t.ledger.escaped;
+        ++t.ledger.escaped_by[size_t(last_surface + 1)];
         // Far fields see only what escapes: light returned through a port goes back to the
         // source side, not out into the room.
         for (size_t f = 0; f < far_frames_.size(); ++f) {
@@ -172,10 +178,12 @@ class tracer {
 
       const surface_crossing c = resolve_crossing(s_, h, o, d, media);
       const int mat = c.material;
+      last_surface = c.surface;
       const scatter_result r = materials[mat]->sample(c.it, rng);
       if (r.kind == scatter_kind::absorbed) {
         if (h.attach >= 0) face_events(h, d, arrive, attach_kind::absorbed, q_hit, batch, t, on_hit);
         ++t.ledger.absorbed_surface[mat];
+        ++t.ledger.absorbed_by_surface[size_t(c.surface)];
         return;
       }
       if (r.kind == scatter_kind::transmitted) media = c.after;
@@ -239,22 +247,28 @@ class tracer {
                    tallies& t, hook&& on_hit) const {
     const face_attachment* a = s_.attachments(h.attach);
     const uint32_t n = s_.attachment_list_at(h.attach).count;
-    for (uint32_t i = 0; i < n; ++i) {
-      const face_attachment& at = a[i];
-      ray_hit dh = h;
-      dh.surface = s_.detector_surface(size_t(at.detector));
-      dh.attach = -1;
-      if (at.kind == attach_kind::layer) {
-        if (when == attach_kind::absorbed || at.side != side) continue;
-        const detector_locator& df = frames_[size_t(at.detector)];
-        if (!df.covers(h.p)) continue;
-        dh.ng = df.front_normal(h.p);
-        on_hit(dh, dir, q);
-        if (detector_pass(at.detector, h.p, dir, dir.dot(dh.ng) < 0.0, batch, t)) return true;
-      } else if (at.kind == when && side_counts(at.side, side)) {
-        dh.ng = dir.dot(h.ng) < 0.0 ? h.ng : vec3(-h.ng);
-        on_hit(dh, dir, q);
-        detector_pass(at.detector, h.p, dir, true, batch, t);  // receivers never stop photons
+    // Arriving, the photon passes the detectors on its side before the face's receivers count
+    // it; leaving, the receivers count it before it passes the detectors beyond.
+    for (int round = 0; round < 2; ++round) {
+      const bool layers = (round == 0) == (when == attach_kind::incident);
+      for (uint32_t i = 0; i < n; ++i) {
+        const face_attachment& at = a[i];
+        if ((at.kind == attach_kind::layer) != layers) continue;
+        ray_hit dh = h;
+        dh.surface = s_.detector_surface(size_t(at.detector));
+        dh.attach = -1;
+        if (layers) {
+          if (when == attach_kind::absorbed || at.side != side) continue;
+          const detector_locator& df = frames_[size_t(at.detector)];
+          if (!df.covers(h.p)) continue;
+          dh.ng = df.front_normal(h.p);
+          on_hit(dh, dir, q);
+          if (detector_pass(at.detector, h.p, dir, dir.dot(dh.ng) < 0.0, batch, t)) return true;
+        } else if (at.kind == when && side_counts(at.side, side)) {
+          dh.ng = dir.dot(h.ng) < 0.0 ? h.ng : vec3(-h.ng);
+          on_hit(dh, dir, q);
+          detector_pass(at.detector, h.p, dir, true, batch, t);  // receivers never stop photons
+        }
       }
     }
     return false;

@@ -168,6 +168,7 @@ class scene {
   }
   // Where detector d lies on object faces (empty for most), and its surface record.
   const coincident_mask& detector_mask(size_t d) const { return masks_[d]->mask; }
+  unsigned object_geometry(size_t object) const { return object_geom_[object]; }
   const detector_locator& detector_frame(size_t d) const { return masks_[d]->locator; }
   int detector_surface(size_t d) const { return detector_surface_[d]; }
   // How close to a face detector d must lie to count as on it (mm): 64 float ulps of its

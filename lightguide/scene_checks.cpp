@@ -185,6 +185,7 @@ std::vector<std::string> scene_warnings(const scene& s) {
     });
   }
   for (const irradiance_detector& d : s.detectors())
+    if (!d.receiver)  // on faces, which the checks of objects cover
     enclosing(d.surface_point(0.0, 0.0), [&](const std::string& id) {
       w.push_back("detector '" + d.id + "' lies inside the closed absorber '" + id +
                   "': no light can reach it");

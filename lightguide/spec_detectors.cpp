@@ -23,6 +23,23 @@
 //     uniformity_roi_mm / uniformity_targets as above. Counts the light leaving the cylinder's
 //     inside (a guide's emission); cells are reported with x = distance along the axis from
 //     the middle and y = arc length from azimuth 0 (towards axis x up), see core/detector.h.
+//   surface_receiver: id (string); on (string "GEOMETRY_ID/ROLE", or an array of them,
+//     required): the faces it counts at, any role of a generated or imported geometry (a
+//     generated part's id is GEOMETRY_ID.PART, e.g. bar.back_reflector); measure (string,
+//     required): incident (light arriving at the faces), exiting (light leaving them, after
+//     they reflected or refracted it) or absorbed (by the faces' material); side (string):
+//     which side of the faces the light arrives from or leaves into: outside, inside or both
+//     on faces of solids (default: exiting outside, incident inside, absorbed both), front
+//     (the side the faces' winding normals point to), back or both on faces that bound no
+//     solid (default both); cells ([nu, nv], [1, 4096] each); up (vec3, optional): the
+//     frame's y on flat faces, azimuth 0 on a cylinder's side (core/receiver_layout.h);
+//     uniformity_roi_mm / uniformity_targets as above. The faces must be flat or the side of
+//     a cylinder: cells lie in their own frame (a plane: x = up x normal, y = up, from the
+//     centre of their bounding rectangle; a cylinder: x along the axis from the middle, y =
+//     arc length from azimuth 0), a cell's illuminance is its flux over the faces' area in
+//     it (cells without faces are undefined), and the resolved spec lists the frame under
+//     derived. It changes no photon: the faces' optics stay as they are. Not angular_cells;
+//     measure absorbed needs photons (not method path).
 //   Both may add angular_cells ([n_theta, n_phi], n_theta in [1, 180], n_phi in [1, 360],
 //     none): the photons counted also binned by the direction they arrive from (theta from
 //     the front normal in equal-angle bins over [0, 90], phi from local x towards y over
@@ -51,6 +68,7 @@
 #include <cstdio>
 #include <functional>
 
+#include "core/receiver_layout.h"
 #include "lightguide/spec_build.h"
 
 namespace lg {
@@ -317,19 +335,21 @@ void read_roi(const spec_node& r, const irradiance_detector& d) {
 // the per-thread counters of one detector under 8 MiB.
 constexpr int max_theta_cells = 180, max_phi_cells = 360;
 
+std::string solver_method_of(const spec_node& entry) {
+  const json& root = entry.context().root;
+  const json* solver = root.is_object() && root.contains("solver") ? &root["solver"] : nullptr;
+  return solver && solver->is_object() && solver->contains("method") && (*solver)["method"].is_string()
+             ? (*solver)["method"].get<std::string>()
+             : "auto";
+}
+
 void read_angular_cells(const spec_node& entry, irradiance_detector& d) {
   const auto a = entry.int_pair_in("angular_cells", 1, max_phi_cells);
   if (a[0] > max_theta_cells)
     entry.child("angular_cells").element(0).fail("n_theta must be in [1, " + std::to_string(max_theta_cells) +
                                                  "] (0.5 degree bins over 0-90), got " + std::to_string(a[0]));
   // The tallies come from traced photons; method path traces none.
-  const json& root = entry.context().root;
-  const json* solver = root.is_object() && root.contains("solver") ? &root["solver"] : nullptr;
-  const std::string method = solver && solver->is_object() && solver->contains("method") &&
-                                     (*solver)["method"].is_string()
-                                 ? (*solver)["method"].get<std::string>()
-                                 : "auto";
-  if (method == "path")
+  if (solver_method_of(entry) == "path")
     entry.fail_key("angular_cells", "bins the photons the detector counts by direction, and method 'path' "
                                     "traces none: use method 'forward', 'sppm' or 'auto'");
   d.n_theta = int(a[0]);
@@ -356,6 +376,131 @@ void read_uniformity_keys(const spec_node& entry, const irradiance_detector& d) 
   }
 }
 
+// "GEOMETRY_ID/ROLE" -> (object, role) of the scene, or an error listing what there is.
+std::pair<int, int> read_face_ref(const spec_node& n, const build_state& st) {
+  if (!n.is_string()) n.fail("must be \"GEOMETRY_ID/ROLE\", got " + json_type_name(n.value()));
+  const std::string s = n.value().get<std::string>();
+  const size_t slash = s.rfind('/');
+  const auto& objects = st.scn.objects();
+  if (slash == std::string::npos || slash == 0 || slash + 1 == s.size()) {
+    std::string ids;
+    for (const auto& o : objects) ids += (ids.empty() ? "" : ", ") + o.id;
+    n.fail("must be \"GEOMETRY_ID/ROLE\" (geometry: " + (ids.empty() ? std::string("none") : ids) + "), got '" + s + "'");
+  }
+  const std::string id = s.substr(0, slash), role = s.substr(slash + 1);
+  for (size_t i = 0; i < objects.size(); ++i) {
+    if (objects[i].id != id) continue;
+    const auto& roles = objects[i].mesh.roles;
+    for (size_t r = 0; r < roles.size(); ++r)
+      if (roles[r] == role) return {int(i), int(r)};
+    std::string valid;
+    for (const auto& r : roles) valid += (valid.empty() ? "" : ", ") + r;
+    n.fail("'" + id + "' has no role '" + role + "' (roles: " + valid + ")");
+  }
+  std::string ids;
+  for (const auto& o : objects) ids += (ids.empty() ? "" : ", ") + o.id;
+  n.fail("no geometry '" + id + "' (geometry: " + (ids.empty() ? std::string("none") : ids) + ")");
+}
+
+void read_surface_receiver(const spec_node& entry, build_state& st) {
+  irradiance_detector d;
+  d.receiver = true;
+  d.absorbing = false;
+  // The faces.
+  std::vector<std::pair<int, int>> faces;
+  const spec_node on = entry.child("on");
+  if (on.is_array()) {
+    if (on.size() == 0) on.fail("must name at least one GEOMETRY_ID/ROLE");
+    for (size_t i = 0; i < on.size(); ++i) {
+      const auto f = read_face_ref(on.element(i), st);
+      if (std::find(faces.begin(), faces.end(), f) != faces.end()) on.element(i).fail("is named twice");
+      faces.push_back(f);
+    }
+  } else {
+    faces.push_back(read_face_ref(on, st));
+  }
+  d.faces = faces;
+  for (const auto& [o, r] : faces)
+    d.face_names.push_back(st.scn.objects()[size_t(o)].id + "/" + st.scn.objects()[size_t(o)].mesh.roles[size_t(r)]);
+  const std::string measure = entry.string("measure");
+  if (measure == "incident") d.measure = attach_kind::incident;
+  else if (measure == "exiting") d.measure = attach_kind::exiting;
+  else if (measure == "absorbed") d.measure = attach_kind::absorbed;
+  else entry.fail_key("measure", "unknown measure '" + measure + "' (valid: incident, exiting, absorbed)");
+  if (d.measure == attach_kind::absorbed && solver_method_of(entry) == "path")
+    entry.fail_key("measure", "'absorbed' counts the photons the faces absorb, and method 'path' traces none: "
+                              "use method 'forward', 'sppm' or 'auto'");
+  // Sides: outside / inside on solids, front / back on sheets.
+  int solids = 0;
+  for (const auto& [o, r] : faces) solids += st.scn.objects()[size_t(o)].medium >= 0;
+  const bool all_solid = solids == int(faces.size()), none_solid = solids == 0;
+  d.solid_faces = all_solid;
+  const std::string fallback = all_solid ? (d.measure == attach_kind::exiting    ? "outside"
+                                            : d.measure == attach_kind::incident ? "inside"
+                                                                                 : "both")
+                                         : "both";
+  const std::string side = entry.string("side", fallback);
+  if (side == "both") d.side = 0;
+  else if (all_solid && side == "outside") d.side = 1;
+  else if (all_solid && side == "inside") d.side = -1;
+  else if (none_solid && side == "front") d.side = 1;
+  else if (none_solid && side == "back") d.side = -1;
+  else if (side == "outside" || side == "inside" || side == "front" || side == "back")
+    entry.fail_key("side", "'" + side + "' " +
+                               (all_solid ? "is for faces that bound no solid (valid here: outside, inside, both)"
+                                : none_solid ? "is for faces of solids (valid here: front, back, both)"
+                                             : "needs all faces on solids (outside, inside) or none (front, back); "
+                                               "these are mixed: use both, or one receiver for each"));
+  else
+    entry.fail_key("side", "unknown side '" + side + "' (valid: " +
+                               (all_solid ? "outside, inside, both" : none_solid ? "front, back, both" : "both") + ")");
+  const auto cells = entry.int_pair_in("cells", 1, 4096);
+  d.nx = int(cells[0]);
+  d.ny = int(cells[1]);
+  std::optional<vec3> up;
+  if (entry.has("up")) up = entry.direction("up");
+  if (entry.has("angular_cells"))
+    entry.fail_key("angular_cells", "is not available on a surface_receiver: put a virtual irradiance_plane "
+                                    "with angular_cells on the faces instead");
+  // The frame and cells over the faces' triangles.
+  std::vector<receiver_face> tris;
+  for (const auto& [o, r] : faces) {
+    const triangle_mesh& m = st.scn.objects()[size_t(o)].mesh;
+    for (size_t f = 0; f < m.triangles.size(); ++f)
+      if (m.face_role[f] == r) {
+        receiver_face t;
+        for (int k = 0; k < 3; ++k) t.v[k] = m.positions[m.triangles[f][size_t(k)]];
+        t.geom = st.scn.object_geometry(size_t(o));
+        t.prim = unsigned(f);
+        tris.push_back(t);
+      }
+  }
+  double extent = 1.0;
+  for (const receiver_face& t : tris)
+    for (const vec3& v : t.v) extent = std::max(extent, v.cwiseAbs().maxCoeff());
+  try {
+    layout_receiver(d, tris, up, 64.0 * 1.1920928955078125e-07 * extent);
+  } catch (const std::invalid_argument& e) {
+    (up && std::string(e.what()).find("up must") == 0 ? entry.fail_key("up", e.what())
+                                                       : entry.fail_key("on", e.what()));
+  }
+  d.id = read_output_id(entry, st, d.shape == detector_shape::cylinder ? output_kind::cylinder
+                                                                       : output_kind::irradiance);
+  read_uniformity_keys(entry, d);
+  entry.has("derived");  // output only: the frame below
+  json frame = {{"shape", d.shape == detector_shape::cylinder ? "cylinder" : "plane"},
+                {"center", {d.center.x(), d.center.y(), d.center.z()}},
+                {d.shape == detector_shape::cylinder ? "axis" : "normal", {d.normal.x(), d.normal.y(), d.normal.z()}},
+                {"up", {d.up.x(), d.up.y(), d.up.z()}},
+                {"size_mm", {d.width, d.height}}};
+  if (d.shape == detector_shape::cylinder) frame["radius_mm"] = d.radius;
+  double area = 0.0;
+  for (double a : d.face_area_mm2) area += a;
+  entry.record("derived", {{"frame", frame}, {"area_mm2", area}, {"triangles", tris.size()}});
+  if (!entry.has("side")) entry.record("side", side);
+  st.scn.add_detector(std::move(d));
+}
+
 }  // namespace
 
 void read_detector_entry(const spec_node& entry, build_state& st) {
@@ -364,10 +509,11 @@ void read_detector_entry(const spec_node& entry, build_state& st) {
   if (type == "luminance_camera") return read_camera(entry, st);
   if (type == "luminance_meter") return read_meter(entry, st);
   if (type == "far_field") return read_far_field(entry, st);
+  if (type == "surface_receiver") return read_surface_receiver(entry, st);
   if (type != "irradiance_plane" && type != "cylinder_surface")
     entry.fail_key("type", "unknown detector type '" + type +
-                               "' (valid: irradiance_plane, cylinder_surface, far_field, "
-                               "luminance_camera, luminance_meter)");
+                               "' (valid: irradiance_plane, cylinder_surface, surface_receiver, "
+                               "far_field, luminance_camera, luminance_meter)");
   irradiance_detector d;
   d.id = read_output_id(entry, st, type == "cylinder_surface" ? output_kind::cylinder : output_kind::irradiance);
   if (type == "cylinder_surface") {

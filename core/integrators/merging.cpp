@@ -91,7 +91,9 @@ class merging_integrator final : public integrator {
       detector_surface_.push_back(surf);
       frames_.emplace_back(det);
       const double cell = std::min(det.width / det.nx, det.height / det.ny);
-      const int sub = auto_ ? 0 : std::clamp(int(std::ceil(cell / (2.0 * r0_))), 1, 8);
+      // Surface receivers have no surface of their own to merge on: their photon histogram.
+      const int sub = auto_ || det.receiver ? 0 : std::clamp(int(std::ceil(cell / (2.0 * r0_))), 1, 8);
+      count_cells_ = count_cells_ || auto_ || det.receiver;
       detector_sub_.push_back(sub);
       detector_slot_.push_back(detector_slots_);
       detector_slots_ += size_t(det.cell_count()) * size_t(sub * sub);
@@ -132,6 +134,9 @@ class merging_integrator final : public integrator {
     cell_weight_.assign(auto_ ? cells : 0, 1.0);
     cell_hits_.assign(auto_ ? cells : 0, 0.0);
     path_on_.assign(s.detectors().size(), auto_ ? 1.0 : 0.0);
+    // What faces absorb has no eye-path estimate: the histogram alone.
+    for (size_t d = 0; d < s.detectors().size(); ++d)
+      if (s.detectors()[d].receiver && s.detectors()[d].measure == attach_kind::absorbed) path_on_[d] = 0.0;
 
     eye_.max_specular_depth = st.max_specular_depth;
     eye_.cone_gathering = st.cone_gathering;
@@ -248,7 +253,7 @@ class merging_integrator final : public integrator {
     std::vector<vec3> positions(slots_), axes(slots_);
     std::vector<double> radii(slots_), sin_outer(slots_);
     std::vector<std::atomic<uint64_t>> counters(counter_offset_.back());
-    std::vector<std::atomic<uint64_t>> cell_counts(auto_ ? layout_.detector_points() : 0);
+    std::vector<std::atomic<uint64_t>> cell_counts(count_cells_ ? layout_.detector_points() : 0);
     std::vector<double> cell_path(auto_ ? layout_.detector_points() : 0);
     std::vector<uint64_t> slot_segments(slots_ + cell_path.size(), 0);
     visible_point_grid grid;
@@ -330,7 +335,7 @@ class merging_integrator final : public integrator {
           set_ftz();
           tallies& t = local.local();
           const auto hook = [&](const ray_hit& h, const vec3& d, double q) {
-            if (auto_) count_cell(h, d, cell_counts);
+            if (count_cells_) count_cell(h, d, cell_counts);
             const int region = regions.region(h.geom, h.prim);
             grid.for_each_candidate(h.p, -d, [&](uint32_t k) { merge(k, h, d, q, region, rec, counters); });
           };
@@ -385,7 +390,10 @@ class merging_integrator final : public integrator {
     out.stopped_by = loop.stopped_by;
     layout_.summarize(stats_, st_.confidence, auto_ ? "auto" : "sppm", out);
     for (size_t d = 0; d < out.detectors.size(); ++d) {
-      if (!auto_) continue;
+      if (!auto_) {
+        if (s_.detectors()[d].receiver) out.detectors[d].estimator = "histogram";
+        continue;
+      }
       const size_t first = layout_.detector_offset(d), cells = size_t(s_.detectors()[d].cell_count());
       double share = 0.0;
       for (size_t q = first; q < first + cells; ++q) share += 1.0 - cell_weight_[q];
@@ -521,9 +529,13 @@ class merging_integrator final : public integrator {
     if (q < layout_.detector_points()) {
       const point_ref ref = layout_.locate(q);
       const auto& det = s_.detectors()[ref.index];
-      if (auto_) {
+      if (auto_ || det.receiver) {
         const double lux_per_photon = photon_flux * det.lux_per_lm(ref.local);
         const double H = double(cell_counts[q].load(std::memory_order_relaxed)) * lux_per_photon;
+        if (!auto_) {  // sppm, a surface receiver: the histogram
+          stats_.add(q, r, H);
+          return;
+        }
         cell_hist_.add(q, r, H);
         double v = H;
         if (path_on_[ref.index] != 0.0) {
@@ -901,6 +913,7 @@ class merging_integrator final : public integrator {
   const scene& s_;
   const solver_settings st_;
   const bool auto_;
+  bool count_cells_ = false;  // photon histograms per cell (auto; sppm's surface receivers)
   point_layout layout_;
   path_sampler ps_;
   eye_tracer_settings eye_;
