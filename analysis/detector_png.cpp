@@ -118,15 +118,16 @@ png_map_layout write_map_png(const std::string& path, const std::vector<double>&
 }
 
 png_map_layout write_detector_png(const std::string& path, const irradiance_detector& d,
-                                  const std::vector<estimate>& cell_lux) {
+                                  const std::vector<estimate>& cell_lux, const std::string& quantity,
+                                  const std::string& unit) {
   const grid_map m = detector_map(d, cell_lux);
   const auto mm = [](double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%g", v);
     return std::string(b);
   };
-  return write_map_png(path, m.top_down_values(), m.nx, m.ny, d.width, d.height, "lux",
-                       "detector '" + d.id + "': illuminance (lux), " + std::to_string(d.nx) + " x " +
+  return write_map_png(path, m.top_down_values(), m.nx, m.ny, d.width, d.height, unit,
+                       "detector '" + d.id + "': " + quantity + " (" + unit + "), " + std::to_string(d.nx) + " x " +
                            std::to_string(d.ny) + " cells, " + mm(d.width) + " x " +
                            mm(d.height) + " mm, top = +y edge");
 }

@@ -30,7 +30,8 @@ png_map_layout write_map_png(const std::string& path, const std::vector<double>&
 // ID.png of an irradiance detector: cells as detector_stats::cell_lux (row-major, row 0 at the
 // -y edge), drawn with the +y edge at the top.
 png_map_layout write_detector_png(const std::string& path, const irradiance_detector& d,
-                                  const std::vector<estimate>& cell_lux);
+                                  const std::vector<estimate>& cell_lux,
+                                  const std::string& quantity = "illuminance", const std::string& unit = "lux");
 
 // The top of a camera's colour scale: the 99th percentile of its positive pixel values (1 when
 // none is positive), so a few bright pixels (a glint, a firefly) do not leave the rest dark.

@@ -66,6 +66,23 @@ detector_stats reduce_detector(const irradiance_detector& d, const detector_coun
   return s;
 }
 
+std::vector<estimate> reduce_luminance(const irradiance_detector& d, const detector_counts& c,
+                                       const std::vector<uint64_t>& batch_photons, double total_flux_lm,
+                                       double confidence) {
+  std::vector<estimate> out(size_t(c.cells));
+  std::vector<uint64_t> per_batch(size_t(c.batches));
+  for (int k = 0; k < c.cells; ++k) {
+    const double e = d.lum_etendue_mm2_sr[size_t(k)];
+    if (!(e > 0.0)) {
+      out[size_t(k)] = undefined_cell();
+      continue;
+    }
+    for (int b = 0; b < c.batches; ++b) per_batch[size_t(b)] = c.counts[size_t(b) * c.cells + k];
+    out[size_t(k)] = batch_estimate(per_batch, batch_photons, total_flux_lm, 1e6 / e, confidence);
+  }
+  return out;
+}
+
 detector_stats detector_from_cells(const std::string& id, std::vector<estimate> cells,
                                    estimate flux, double total_flux_lm, const irradiance_detector* d) {
   detector_stats s;

@@ -35,6 +35,12 @@ detector_stats reduce_detector(const irradiance_detector& d, const detector_coun
 detector_stats detector_from_cells(const std::string& id, std::vector<estimate> cells,
                                    estimate flux_lm, double total_flux_lm,
                                    const irradiance_detector* d = nullptr);
+// Luminance cells (cd/m^2) from a detector's luminance counts (core/detector.h): each cell's
+// flux within the cone over its etendue, with batch errors; undefined where the etendue is 0.
+std::vector<estimate> reduce_luminance(const irradiance_detector& d, const detector_counts& c,
+                                       const std::vector<uint64_t>& batch_photons, double total_flux_lm,
+                                       double confidence = 0.95);
+
 // A cell without a value (NaN throughout).
 inline estimate undefined_cell() {
   const double nan = std::numeric_limits<double>::quiet_NaN();

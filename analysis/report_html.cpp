@@ -233,6 +233,36 @@ std::string report_html(const run_record& r, const run_report& rep) {
       svg_heatmap(h, in);
     }
     h << "</div>\n";
+    // Luminance cells: the light arriving within each detector's cone (forward rays).
+    bool any_luminance = false;
+    for (const auto& l : rep.luminance) any_luminance |= !l.empty();
+    if (any_luminance) {
+      h << "<h3 id=\"luminance\">Luminance</h3>\n<table><tr><th>detector</th><th>cone</th><th>mean cd/m&sup2;</th>"
+           "<th>min</th><th>max</th></tr>\n";
+      for (size_t i = 0; i < rep.luminance.size() && i < r.detectors.size(); ++i) {
+        const irradiance_detector& d = r.detectors[i];
+        if (rep.luminance[i].empty()) continue;
+        const auto& l = S["detectors"][d.id]["luminance"];
+        const auto num = [](const nlohmann::json& v) { return v.is_number() ? html_number(v.get<double>()) : std::string("&ndash;"); };
+        h << "<tr><td>" << html_escape(d.id) << "</td><td>" << html_number(d.lum_half_angle_deg, "%g") << "&deg; about "
+          << (d.lum_normal ? std::string("the normal")
+                           : "[" + html_number(d.lum_direction.x(), "%g") + ", " + html_number(d.lum_direction.y(), "%g") +
+                                 ", " + html_number(d.lum_direction.z(), "%g") + "]")
+          << "</td><td>" << num(l["mean_cd_m2"]) << "</td><td>" << num(l["min_cd_m2"]) << "</td><td>"
+          << num(l["max_cd_m2"]) << "</td></tr>\n";
+      }
+      h << "</table>\n<div class=\"row\">\n";
+      for (size_t i = 0; i < rep.luminance.size() && i < r.detectors.size(); ++i) {
+        const irradiance_detector& d = r.detectors[i];
+        if (rep.luminance[i].empty() || d.nx == 1 || d.ny == 1) continue;
+        heatmap_input in = detector_heatmap(detector_map(d, rep.luminance[i]), d.width, d.height,
+                                            d.id + " (luminance, cd/m\u00b2)", orientation_note(d));
+        in.unit = "cd/m\u00b2";
+        in.long_side_px = heatmap_long_side_px(std::max(d.width, d.height), page_long);
+        svg_heatmap(h, in);
+      }
+      h << "</div>\n";
+    }
   }
 
   h << "<h2 id=\"profiles\">Profiles</h2>\n";

@@ -305,6 +305,40 @@ run_report reduce_run(const run_record& r) {
       detectors[d.id] = hist_json;
       rep.detectors.push_back(std::move(hist));
     }
+    // Luminance cells: the same photons within the detector's cone (every photon method).
+    std::vector<estimate> lum;
+    if (d.luminance && has_photons && i < t.luminance.size() && t.luminance[i].cells == d.cell_count()) {
+      lum = reduce_luminance(d, t.luminance[i], t.batch_photons, r.emitted_lm, r.confidence);
+      json l = {{"direction", d.lum_normal ? json("normal") : json({d.lum_direction.x(), d.lum_direction.y(),
+                                                                     d.lum_direction.z()})},
+                {"half_angle_deg", d.lum_half_angle_deg},
+                {"estimator", "photon histogram"},
+                {"photons", t.luminance[i].total()}};
+      double sum = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL;
+      int defined = 0;
+      for (const estimate& e : lum)
+        if (std::isfinite(e.value)) sum += e.value, lo = std::min(lo, e.value), hi = std::max(hi, e.value), ++defined;
+      const char* why = "undefined: no cell sees the cone";
+      put_number(l, "mean_cd_m2", defined ? sum / defined : NAN, why);
+      put_number(l, "min_cd_m2", defined ? lo : NAN, why);
+      put_number(l, "max_cd_m2", defined ? hi : NAN, why);
+      if (d.uniformity_of_luminance) {
+        std::vector<double> scale;
+        for (double e : d.lum_etendue_mm2_sr) scale.push_back(e > 0.0 ? 1.0 / e : 0.0);
+        // Cells that see no part of the cone have no luminance: out of the region.
+        const cell_range lroi = exclude_cells(roi, [&](int ix, int iy) {
+          return d.lum_etendue_mm2_sr[size_t(iy) * d.nx + ix] > 0.0;
+        });
+        uniformity_result u = uniformity_from_batches(t.luminance[i], d.nx, t.batch_photons, lroi, scale);
+        for (estimate& m : u.metrics) m.error = z * m.stderr_;
+        json uj = uniformity_json(u, targets);
+        uj["of"] = "luminance";
+        detectors[d.id]["uniformity"] = uj;
+        rep.uniformity.back() = std::move(u);
+      }
+      detectors[d.id]["luminance"] = l;
+    }
+    rep.luminance.push_back(std::move(lum));
     // Angular cells: the same photons by direction (every method that traces photons).
     if (d.angular() && has_photons && i < t.angular.size() && t.angular[i].cells == d.angular_cell_count()) {
       angular_stats a = reduce_angular(d, t.angular[i], t.batch_photons, r.emitted_lm, r.confidence);
@@ -315,7 +349,8 @@ run_report reduce_run(const run_record& r) {
   }
 
   json cameras = json::object(), meters = json::object();
-  for (size_t i = 0; !forward && i < r.cameras.size(); ++i) {
+  // Forward runs estimate meters only (from the photons through their apertures).
+  for (size_t i = 0; i < r.cameras.size() && i < r.out.cameras.size(); ++i) {
     const image_estimate& img = r.out.cameras[i];
     camera_stats c;
     c.id = r.cameras[i].id;
@@ -461,14 +496,21 @@ void write_results(const std::string& dir, const run_record& r, const run_report
                                            {"estimator", estimator_text(r, i)}};
     std::ostringstream csv;
     csv.precision(8);
-    csv << "x_mm,y_mm,illuminance_lux,stderr_lux,bias_lux,error_lux\n";
+    const std::vector<estimate>* lum = i < rep.luminance.size() && !rep.luminance[i].empty() ? &rep.luminance[i] : nullptr;
+    csv << "x_mm,y_mm,illuminance_lux,stderr_lux,bias_lux,error_lux"
+        << (lum ? ",luminance_cd_m2,luminance_stderr_cd_m2" : "") << "\n";
     for (int iy = 0; iy < d.ny; ++iy)
       for (int ix = 0; ix < d.nx; ++ix) {
         const estimate& e = s.cell_lux[size_t(iy) * d.nx + ix];
         csv << d.cell_x(ix) << ',' << d.cell_y(iy) << ',' << csv_number(e.value) << ','
-            << csv_number(e.stderr_) << ',' << csv_number(e.bias) << ',' << csv_number(e.error) << '\n';
+            << csv_number(e.stderr_) << ',' << csv_number(e.bias) << ',' << csv_number(e.error);
+        if (lum) {
+          const estimate& l = (*lum)[size_t(iy) * d.nx + ix];
+          csv << ',' << csv_number(l.value) << ',' << csv_number(l.stderr_);
+        }
+        csv << '\n';
       }
-    const nlohmann::json cell_columns = {
+    nlohmann::json cell_columns = {
         column("x_mm", "mm", x_meaning),
         column("y_mm", "mm", y_meaning),
         column("illuminance_lux", "lx", illuminance_meaning(d) + " (" + estimator_text(r, i) + ")" +
@@ -476,6 +518,20 @@ void write_results(const std::string& dir, const run_record& r, const run_report
         column("stderr_lux", "lx", "standard error of the illuminance's noise, from " + error_source(r)),
         column("bias_lux", "lx", "estimated bias (density estimation only; 0 otherwise)"),
         column("error_lux", "lx", "bound on the absolute error at " + confidence + " confidence")};
+    if (lum) {
+      char cone[160];
+      std::snprintf(cone, sizeof cone, "within %g deg of %s", d.lum_half_angle_deg,
+                    d.lum_normal ? "the normal the light is counted against"
+                                 : ("the viewing direction [" + csv_number(d.lum_direction.x()) + ", " +
+                                    csv_number(d.lum_direction.y()) + ", " + csv_number(d.lum_direction.z()) + "]")
+                                       .c_str());
+      cell_columns.push_back(column("luminance_cd_m2", "cd/m^2",
+                                    std::string("luminance of the light arriving ") + cone +
+                                        ": its flux over the cell's etendue for that cone (photon histogram)"));
+      cell_columns.push_back(column("luminance_stderr_cd_m2", "cd/m^2",
+                                    "standard error of the luminance, from " + std::to_string(r.out.photons.batches) +
+                                        " independent photon batches"));
+    }
     const auto base = std::filesystem::path(dir);
     write_csv_with_sidecar(base / (d.id + ".csv"), csv.str(), title + ": a row per cell, x varying fastest",
                            cell_columns, r, detector_facts);
@@ -546,6 +602,9 @@ void write_results(const std::string& dir, const run_record& r, const run_report
         img[size_t(d.ny - 1 - iy) * d.nx + ix] = float(s.cell_lux[size_t(iy) * d.nx + ix].value);
     write_exr_luminance((std::filesystem::path(dir) / (d.id + ".exr")).string(), d.nx, d.ny, img);
     write_detector_png((std::filesystem::path(dir) / (d.id + ".png")).string(), d, s.cell_lux);
+    if (lum)
+      write_detector_png((std::filesystem::path(dir) / (d.id + "_luminance.png")).string(), d, *lum,
+                         "luminance", "cd/m^2");
   }
   for (const angular_stats& a : rep.angular) {
     const irradiance_detector& d = r.detectors[a.detector];

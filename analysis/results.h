@@ -56,6 +56,8 @@ struct run_report {
   std::vector<camera_stats> cameras;
   std::vector<far_field_stats> far_fields;
   std::vector<angular_stats> angular;  // detectors with angular cells, in detector order
+  // Per detector, its luminance cells (cd/m^2; empty for a detector without luminance).
+  std::vector<std::vector<estimate>> luminance;
 };
 
 run_report reduce_run(const run_record& r);

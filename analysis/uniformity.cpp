@@ -272,18 +272,8 @@ cell_range roi_cells(const irradiance_detector& d, const roi_shape& roi) {
   return r;
 }
 
-cell_range receiver_roi(const irradiance_detector& d, cell_range roi) {
-  if (!d.receiver || roi.nx() <= 0 || roi.ny() <= 0) return roi;
-  const double nominal = (d.width / d.nx) * (d.height / d.ny);
-  const auto points = uniformity_points(roi);
-  std::vector<double> share;
-  for (int iy = roi.iy0; iy < roi.iy1; ++iy)
-    for (int ix = roi.ix0; ix < roi.ix1; ++ix) {
-      const double cover = std::clamp(d.cell_area_mm2(iy * d.nx + ix) / nominal, 0.0, 1.0);
-      const double s = roi.share_of(ix, iy) * (cover > 1.0 - share_rounding ? 1.0 : cover);
-      share.push_back(s < share_rounding ? 0.0 : s);
-    }
-  roi.share = std::move(share);
+namespace {
+cell_range relocate_points(cell_range roi, const std::array<std::array<int, 2>, 13>& points) {
   // A sample point on a cell that no longer counts moves to the counted cell nearest it.
   std::array<std::array<int, 2>, 13> moved = points;
   for (auto& p : moved) {
@@ -300,6 +290,34 @@ cell_range receiver_roi(const irradiance_detector& d, cell_range roi) {
   roi.points = moved;
   return roi;
 }
+}  // namespace
+
+cell_range receiver_roi(const irradiance_detector& d, cell_range roi) {
+  if (!d.receiver || roi.nx() <= 0 || roi.ny() <= 0) return roi;
+  const double nominal = (d.width / d.nx) * (d.height / d.ny);
+  const auto points = uniformity_points(roi);
+  std::vector<double> share;
+  for (int iy = roi.iy0; iy < roi.iy1; ++iy)
+    for (int ix = roi.ix0; ix < roi.ix1; ++ix) {
+      const double cover = std::clamp(d.cell_area_mm2(iy * d.nx + ix) / nominal, 0.0, 1.0);
+      const double s = roi.share_of(ix, iy) * (cover > 1.0 - share_rounding ? 1.0 : cover);
+      share.push_back(s < share_rounding ? 0.0 : s);
+    }
+  roi.share = std::move(share);
+  return relocate_points(roi, points);
+}
+
+cell_range exclude_cells(cell_range roi, const std::function<bool(int, int)>& keep) {
+  if (roi.nx() <= 0 || roi.ny() <= 0) return roi;
+  const auto points = uniformity_points(roi);
+  std::vector<double> share;
+  for (int iy = roi.iy0; iy < roi.iy1; ++iy)
+    for (int ix = roi.ix0; ix < roi.ix1; ++ix) share.push_back(keep(ix, iy) ? roi.share_of(ix, iy) : 0.0);
+  roi.share = std::move(share);
+  return relocate_points(roi, points);
+}
+
+
 
 cell_range roi_cells(const irradiance_detector& d, const nlohmann::json& roi_mm) {
   return roi_cells(d, roi_from_json(roi_mm));

@@ -57,6 +57,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -133,6 +134,9 @@ std::array<std::array<int, 2>, 13> uniformity_points(const cell_range& roi);
 // cover (a cell without faces counts for nothing; one under half covered is out of the
 // min-based metrics), and sample points on cells that count. Other detectors: roi as it is.
 cell_range receiver_roi(const irradiance_detector& d, cell_range roi);
+// The region without the cells for which keep(ix, iy) is false (share 0), sample points moved
+// to the nearest cell that counts.
+cell_range exclude_cells(cell_range roi, const std::function<bool(int, int)>& keep);
 
 using uniformity_values = std::array<double, uniformity_metric_count>;
 // Metrics of row-major cell values (nx columns) over roi.

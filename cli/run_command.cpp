@@ -116,6 +116,18 @@ void print_table(const run_record& r, const run_report& rep, const std::string& 
                       number_text(d.min_lux, "%.5g"), number_text(d.max_lux, "%.5g")});
     print_fitted_table(stdout, rows, width);
     print_uniformity(rep, width);
+    for (const auto& d : rep.detectors) {
+      const auto& e = rep.summary["detectors"][d.id];
+      if (!e.contains("luminance")) continue;
+      const auto& l = e["luminance"];
+      const auto num = [](const json& v) { return v.is_number() ? number_text(v.get<double>(), "%.5g") : "-"; };
+      print_wrapped(stdout,
+                    {d.id + ": luminance", "within " + number_text(l["half_angle_deg"].get<double>(), "%g") + " deg",
+                     l["direction"].is_string() ? std::string("of the normal:") : "of the viewing direction:",
+                     "mean " + num(l["mean_cd_m2"]) + " cd/m^2,", "min " + num(l["min_cd_m2"]) + ",",
+                     "max " + num(l["max_cd_m2"])},
+                    width, "  ", "    ");
+    }
   }
   const std::string at = "(" + std::to_string(conf) + "%),";
   for (const auto& c : rep.cameras) {

@@ -1,5 +1,6 @@
 add_library(lightguide_core
   coincident_mask.cpp
+  cone_etendue.cpp
   detector.cpp
   exr_image.cpp
   face_attachments.cpp

@@ -70,11 +70,12 @@ std::vector<double> byte_reader::f64s() {
 }
 
 namespace {
-bool has_angular(const trace_result& r) {
-  for (const detector_counts& a : r.angular)
+bool has_cells(const std::vector<detector_counts>& v) {
+  for (const detector_counts& a : v)
     if (a.cells > 0) return true;
   return false;
 }
+bool has_angular(const trace_result& r) { return has_cells(r.angular); }
 }  // namespace
 
 void write_tallies(byte_writer& w, const trace_result& r) {
@@ -101,6 +102,10 @@ void write_tallies(byte_writer& w, const trace_result& r) {
   w.u64s(l.absorbed_by_surface);
   w.u64s(l.escaped_by);
   w.u64s(l.returned_by);
+  // Luminance cells: only when a detector has them; meters: only when photons count them.
+  if (has_cells(r.luminance))
+    for (const detector_counts& a : r.luminance) w.u64s(a.counts);
+  for (const detector_counts& m : r.meters) w.u64s(m.counts);
 }
 
 trace_result read_tallies(byte_reader& in, const trace_result& like) {
@@ -155,6 +160,17 @@ trace_result read_tallies(byte_reader& in, const trace_result& like) {
     v = in.u64s();
     same_size(v, *into, what);
     *into = std::move(v);
+  }
+  if (has_cells(like.luminance))
+    for (detector_counts& a : r.luminance) {
+      v = in.u64s();
+      same_size(v, a.counts, "luminance counts");
+      a.counts = std::move(v);
+    }
+  for (detector_counts& m : r.meters) {
+    v = in.u64s();
+    same_size(v, m.counts, "meter counts");
+    m.counts = std::move(v);
   }
   if (!l.closes() || !l.places_close()) throw checkpoint_error("checkpoint ledger does not close");
   return r;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/cone_etendue.h"
 #include "core/receiver_layout.h"
 #include "core/shapes.h"
 
@@ -89,6 +90,47 @@ triangle_mesh irradiance_detector::mesh() const {
   return m;
 }
 
+void irradiance_detector::compute_luminance_etendue() {
+  lum_etendue_mm2_sr.assign(size_t(cell_count()), 0.0);
+  if (!luminance) return;
+  const double alpha = deg_to_rad(lum_half_angle_deg);
+  const vec3 v = lum_direction.normalized();
+  // The cone's projected solid angle seen by a facet of front normal n (sides: counted from
+  // both sides of it).
+  const auto omega = [&](const vec3& n, bool both) {
+    if (lum_normal) return (both ? 2.0 : 1.0) * pi * std::sin(alpha) * std::sin(alpha);
+    return cone_projected_solid_angle(n, v, alpha, both);
+  };
+  if (receiver) {
+    for (int k = 0; k < cell_count(); ++k)
+      for (uint32_t i = pieces->cell_first[size_t(k)]; i < pieces->cell_first[size_t(k) + 1]; ++i) {
+        const receiver_pieces::piece& p = pieces->pieces[i];
+        const vec3 ng = (p.b - p.a).cross(p.c - p.a).normalized();
+        // The light counted travels against the counting normal: into the side an exiting
+        // receiver counts, so it is seen from there looking at the face.
+        const double s = measure == attach_kind::exiting ? -double(side) : double(side);
+        lum_etendue_mm2_sr[size_t(k)] += p.area * (side == 0 ? omega(ng, true) : omega(s * ng, false));
+      }
+    return;
+  }
+  if (shape == detector_shape::plane) {
+    const double o = omega(normal.normalized(), false);
+    for (double& e : lum_etendue_mm2_sr) e = cell_area_mm2(0) * o;
+    return;
+  }
+  // A cylinder: each cell holds facets() / ny whole facets, each with its own inward normal.
+  const int f = facets(), per = f / ny;
+  const double facet_area = (width / nx) * 2.0 * radius * std::sin(pi / f);
+  for (int iy = 0; iy < ny; ++iy) {
+    double e = 0.0;
+    for (int j = iy * per; j < (iy + 1) * per; ++j) {
+      const double mid = -pi + (j + 0.5) * 2.0 * pi / f;
+      e += facet_area * omega(-(std::cos(mid) * up_axis() + std::sin(mid) * side_axis()), false);
+    }
+    for (int ix = 0; ix < nx; ++ix) lum_etendue_mm2_sr[size_t(iy) * nx + ix] = e;
+  }
+}
+
 const char* receiver_measure_name(const irradiance_detector& d) {
   return d.measure == attach_kind::incident ? "incident" : d.measure == attach_kind::exiting ? "exiting" : "absorbed";
 }
@@ -133,7 +175,11 @@ detector_locator::detector_locator(const irradiance_detector& d)
       n_theta(d.n_theta),
       n_phi(d.n_phi),
       theta_bins_per_rad(d.n_theta / (0.5 * pi)),
-      phi_bins_per_rad(d.n_phi / (2.0 * pi)) {}
+      phi_bins_per_rad(d.n_phi / (2.0 * pi)),
+      luminance(d.luminance),
+      lum_normal(d.lum_normal),
+      lum_direction(d.lum_direction.normalized()),
+      lum_cos(std::cos(deg_to_rad(d.lum_half_angle_deg))) {}
 
 int detector_locator::angular_cell(const vec3& p, const vec3& d) const {
   // w = -d in the local frame (n, x, y).

@@ -62,6 +62,22 @@ struct irradiance_detector {
   std::vector<double> face_area_mm2;       // per cell: the faces' area inside it
   std::shared_ptr<const receiver_pieces> pieces;  // the faces' parts in each cell
 
+  // Luminance cells (spec "luminance"): the photons a cell counts that arrive from within
+  // lum_half_angle_deg of the viewing direction are also counted apart. The direction is
+  // lum_direction (model space: where a viewer at the detector looks, so the light travels
+  // against it), or with lum_normal the normal each photon is counted against (a plane's front
+  // normal, a cylinder's inward one, a receiver's on the side the light comes from). A cell's
+  // luminance is their flux over its etendue for that cone: the integral over its area of the
+  // cone's projected solid angle (core/cone_etendue.h), exact for flat facets.
+  bool luminance = false, lum_normal = false;
+  vec3 lum_direction = vec3::UnitZ();
+  double lum_half_angle_deg = 0.0;
+  std::vector<double> lum_etendue_mm2_sr;  // per cell
+  bool uniformity_of_luminance = false;     // the uniformity metrics are the luminance cells' 
+  // Fills lum_etendue_mm2_sr for the cells' area and normals (after the frame and cells).
+  void compute_luminance_etendue();
+  int luminance_cell_count() const { return luminance ? cell_count() : 0; }
+
   bool angular() const { return n_theta > 0 && n_phi > 0; }
   int angular_cell_count() const { return angular() ? n_theta * n_phi : 0; }
   double theta_step_deg() const { return 90.0 / n_theta; }
@@ -126,6 +142,14 @@ struct detector_locator {
   vec3 front_normal(const vec3& p) const;
   int n_theta, n_phi;
   double theta_bins_per_rad, phi_bins_per_rad;
+  bool luminance, lum_normal;
+  vec3 lum_direction;
+  double lum_cos;  // cos of the luminance cone's half-angle
+  // Whether a photon arriving from w (against its travel), counted against normal n, lies in
+  // the luminance cone.
+  bool in_luminance_cone(const vec3& w, const vec3& n) const {
+    return (lum_normal ? w.dot(n) : w.dot(lum_direction)) >= lum_cos;
+  }
   // Row-major cell index (row 0 at the -y edge) of a point on the detector.
   int cell(const vec3& p) const;
   // Angular cell (i_theta * n_phi + i_phi) of a photon travelling along unit d that hits p

@@ -9,9 +9,11 @@ std::unique_ptr<integrator> make_integrator(const scene& s, const solver_setting
   st.check();
   switch (st.method) {
     case solver_method::forward:
-      if (!s.cameras().empty())
-        throw std::invalid_argument("luminance cameras and meters need eye paths: method 'auto', "
-                                    "'sppm' or 'path', not 'forward'");
+      // Meters with an aperture read the photons through it; cameras need eye paths.
+      for (const luminance_camera& c : s.cameras())
+        if (c.kind != camera_kind::meter || !(c.aperture_radius_mm > 0.0))
+          throw std::invalid_argument("luminance cameras and point meters need eye paths: method 'auto', "
+                                      "'sppm' or 'path', not 'forward'");
       return make_forward_integrator(s, st);
     case solver_method::path: return make_path_integrator(s, st);
     case solver_method::sppm:

@@ -120,14 +120,17 @@ trace_result trace_photons(const scene& s, const trace_settings& st) {
   res.detectors = std::move(total.detectors);
   res.far_fields = std::move(total.far_fields);
   res.angular = std::move(total.angular);
+  res.luminance = std::move(total.luminance);
+  res.meters = std::move(total.meters);
   res.segments = total.segments;
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }
 
-trace_result empty_trace_result(const scene& s, int batches) {
+trace_result empty_trace_result(const scene& s, int batches, bool meters) {
   trace_settings st;
   st.batches = batches;
+  st.meters = meters;
   const tallies t = tracer(s, st).make_tallies();
   trace_result r;
   r.batches = batches;
@@ -136,6 +139,8 @@ trace_result empty_trace_result(const scene& s, int batches) {
   r.detectors = t.detectors;
   r.far_fields = t.far_fields;
   r.angular = t.angular;
+  r.luminance = t.luminance;
+  r.meters = t.meters;
   r.photon_flux_lm = s.total_flux_lm();
   return r;
 }
@@ -152,6 +157,11 @@ void merge_results(trace_result& into, const trace_result& more, double total_fl
   for (size_t d = 0; d < into.angular.size() && d < more.angular.size(); ++d)
     for (size_t k = 0; k < into.angular[d].counts.size(); ++k)
       into.angular[d].counts[k] += more.angular[d].counts[k];
+  for (size_t m = 0; m < into.meters.size() && m < more.meters.size(); ++m)
+    for (size_t k = 0; k < into.meters[m].counts.size(); ++k) into.meters[m].counts[k] += more.meters[m].counts[k];
+  for (size_t d = 0; d < into.luminance.size() && d < more.luminance.size(); ++d)
+    for (size_t k = 0; k < into.luminance[d].counts.size(); ++k)
+      into.luminance[d].counts[k] += more.luminance[d].counts[k];
   into.segments += more.segments;
   into.seconds += more.seconds;
   into.photons_requested += more.photons_requested;

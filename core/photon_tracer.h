@@ -20,6 +20,9 @@ struct trace_settings {
   int threads = 0;           // 0 = all cores
   int max_bounces = 10'000;  // surface interactions before a photon is terminated
   int batches = 16;          // independent batches for standard errors (photon i -> i % batches)
+  // Count the photons crossing each luminance meter's aperture within its acceptance cone
+  // (method forward: its meters read photons; the eye-path methods trace meters instead).
+  bool meters = false;
   const std::atomic<bool>* cancel = nullptr;
   // Called on the calling thread about ten times a second with photons done so far.
   std::function<void(uint64_t done, uint64_t total)> progress;
@@ -67,6 +70,12 @@ struct trace_result {
   // Per irradiance detector, its counted photons by arriving direction (core/detector.h
   // angular cells); 0 cells for a detector without.
   std::vector<detector_counts> angular;
+  // Per irradiance detector, its counted photons within its luminance cone (core/detector.h);
+  // 0 cells for a detector without.
+  std::vector<detector_counts> luminance;
+  // Per luminance meter (with trace_settings::meters): the photons through its aperture within
+  // its cone, one cell; none otherwise.
+  std::vector<detector_counts> meters;
   uint64_t segments = 0;  // ray segments traced (rtcIntersect1 calls)
   double seconds = 0.0;
 };
@@ -74,7 +83,8 @@ struct trace_result {
 trace_result trace_photons(const scene& s, const trace_settings& settings);
 
 // A result of no photons with the tallies shaped for scene s.
-trace_result empty_trace_result(const scene& s, int batches);
+// meters: shaped for trace_settings::meters too.
+trace_result empty_trace_result(const scene& s, int batches, bool meters = false);
 
 // Adds the photons of `more` (a later photon range of the same run) to `into`, shaped alike
 // (start from empty_trace_result). The counts are

@@ -17,6 +17,8 @@ struct tallies {
   std::vector<detector_counts> detectors;
   std::vector<detector_counts> far_fields;  // escapes by direction, [batch * cells + cell]
   std::vector<detector_counts> angular;     // per detector, front hits by direction (0 cells: none)
+  std::vector<detector_counts> luminance;   // per detector, front hits in its luminance cone
+  std::vector<detector_counts> meters;      // per luminance meter (forward): photons it accepts
   std::vector<uint64_t> batch_photons;
   uint64_t segments = 0;
 
@@ -32,6 +34,10 @@ struct tallies {
         far_fields[f].counts[k] += t.far_fields[f].counts[k];
     for (size_t d = 0; d < angular.size(); ++d)
       for (size_t k = 0; k < angular[d].counts.size(); ++k) angular[d].counts[k] += t.angular[d].counts[k];
+    for (size_t d = 0; d < luminance.size(); ++d)
+      for (size_t k = 0; k < luminance[d].counts.size(); ++k) luminance[d].counts[k] += t.luminance[d].counts[k];
+    for (size_t m = 0; m < meters.size(); ++m)
+      for (size_t k = 0; k < meters[m].counts.size(); ++k) meters[m].counts[k] += t.meters[m].counts[k];
   }
 };
 
@@ -44,6 +50,11 @@ class tracer {
   // Keeps references to s and st: both must outlive the tracer.
   tracer(const scene& s, const trace_settings& st) : s_(s), st_(st) {
     for (const auto& d : s.detectors()) frames_.emplace_back(d);
+    if (st.meters)
+      for (const auto& c : s.cameras())
+        if (c.kind == camera_kind::meter)
+          meters_.push_back({c.position, c.forward(), c.aperture_radius_mm * c.aperture_radius_mm,
+                             std::cos(deg_to_rad(c.half_angle_deg))});
     for (const auto& f : s.far_fields()) far_frames_.emplace_back(f);
     double acc = 0.0;
     for (size_t i = 0; i < s.sources().size(); ++i) {
@@ -69,6 +80,10 @@ class tracer {
     for (const auto& d : s_.detectors())
       t.angular.push_back({d.angular_cell_count(), st_.batches,
                            std::vector<uint64_t>(size_t(d.angular_cell_count()) * st_.batches, 0)});
+    for (const auto& d : s_.detectors())
+      t.luminance.push_back({d.luminance_cell_count(), st_.batches,
+                             std::vector<uint64_t>(size_t(d.luminance_cell_count()) * st_.batches, 0)});
+    for (size_t m = 0; m < meters_.size(); ++m) t.meters.push_back({1, st_.batches, std::vector<uint64_t>(size_t(st_.batches), 0)});
     for (const auto& f : s_.far_fields())
       t.far_fields.push_back({f.cell_count(), st_.batches,
                               std::vector<uint64_t>(size_t(f.cell_count()) * st_.batches, 0)});
@@ -127,11 +142,13 @@ class tracer {
         const double free_path = -std::log1p(-rng.uniform()) / mediums[cur].absorption_per_mm;
         if (!hit || free_path < h.t) {
           on_segment(o, d, free_path, vec3(o + free_path * d));
+          if (!meters_.empty()) meter_crossings(o, d, free_path, batch, t);
           ++t.ledger.absorbed_bulk[cur];
           return;
         }
         if (mis && q > 0.0) q *= std::exp(-mediums[cur].absorption_per_mm * h.t);  // q < 0 stays
       }
+      if (!meters_.empty()) meter_crossings(o, d, hit ? h.t : HUGE_VAL, batch, t);
       if (!hit) {
         on_segment(o, d, std::numeric_limits<double>::infinity(), o);
         for (size_t port = 0; port < s_.entrances().size(); ++port)
@@ -159,7 +176,7 @@ class tracer {
       if (sf.detector >= 0) {
         if (h.attach >= 0) carried_passes(h, d, q_hit, batch, t, on_hit);
         on_hit(h, d, q_hit);
-        if (detector_pass(sf.detector, h.p, d, cos_d < 0.0, batch, t)) return;
+        if (detector_pass(sf.detector, h.p, d, cos_d < 0.0, h.ng, batch, t)) return;
         o = scene::offset_origin(h.p, h.ng, d);  // a virtual plane: pass through
         continue;
       }
@@ -199,12 +216,18 @@ class tracer {
 
  private:
   // A photon at detector di, travelling along dir, hitting its front or its back: counted at
-  // the front; true when the detector stops it (absorbing).
-  bool detector_pass(int di, const vec3& p, const vec3& dir, bool front, int batch, tallies& t) const {
+  // the front (against normal n); true when the detector stops it (absorbing).
+  bool detector_pass(int di, const vec3& p, const vec3& dir, bool front, const vec3& n, int batch,
+                     tallies& t) const {
     const detector_locator& df = frames_[size_t(di)];
     if (front) {
       detector_counts& dc = t.detectors[size_t(di)];
-      ++dc.counts[size_t(batch) * dc.cells + size_t(df.cell(p))];
+      const size_t cell = size_t(df.cell(p));
+      ++dc.counts[size_t(batch) * dc.cells + cell];
+      if (df.luminance && df.in_luminance_cone(-dir, n)) {
+        detector_counts& lc = t.luminance[size_t(di)];
+        ++lc.counts[size_t(batch) * lc.cells + cell];
+      }
       if (df.n_theta > 0) {
         detector_counts& ac = t.angular[size_t(di)];
         ++ac.counts[size_t(batch) * ac.cells + size_t(df.angular_cell(p, dir))];
@@ -216,6 +239,21 @@ class tracer {
     else
       ++t.ledger.absorbed_detector_back;
     return true;
+  }
+
+  // Meters (forward): a photon travelling along d from o for `length` that crosses a meter's
+  // aperture disc towards it within its acceptance cone is counted (the aperture stops
+  // nothing).
+  void meter_crossings(const vec3& o, const vec3& d, double length, int batch, tallies& t) const {
+    for (size_t m = 0; m < meters_.size(); ++m) {
+      const meter_disc& md = meters_[m];
+      const double c = -d.dot(md.axis);  // the meter looks along axis: light travels against it
+      if (c < md.cos_half) continue;
+      const double s = (md.centre - o).dot(md.axis) / -c;  // distance to the aperture's plane
+      if (!(s > 0.0 && s < length)) continue;
+      if ((o + s * d - md.centre).squaredNorm() > md.radius2) continue;
+      ++t.meters[m].counts[size_t(batch)];
+    }
   }
 
   // The virtual detectors that detector hit h carries (sharing its surface there) count first.
@@ -232,7 +270,7 @@ class tracer {
       dh.attach = -1;
       dh.ng = df.front_normal(h.p);
       on_hit(dh, dir, q);
-      detector_pass(a[i].detector, h.p, dir, dir.dot(dh.ng) < 0.0, batch, t);
+      detector_pass(a[i].detector, h.p, dir, dir.dot(dh.ng) < 0.0, dh.ng, batch, t);
     }
   }
 
@@ -263,11 +301,11 @@ class tracer {
           if (!df.covers(h.p)) continue;
           dh.ng = df.front_normal(h.p);
           on_hit(dh, dir, q);
-          if (detector_pass(at.detector, h.p, dir, dir.dot(dh.ng) < 0.0, batch, t)) return true;
+          if (detector_pass(at.detector, h.p, dir, dir.dot(dh.ng) < 0.0, dh.ng, batch, t)) return true;
         } else if (at.kind == when && side_counts(at.side, side)) {
           dh.ng = dir.dot(h.ng) < 0.0 ? h.ng : vec3(-h.ng);
           on_hit(dh, dir, q);
-          detector_pass(at.detector, h.p, dir, true, batch, t);  // receivers never stop photons
+          detector_pass(at.detector, h.p, dir, true, dh.ng, batch, t);  // receivers never stop photons
         }
       }
     }
@@ -277,6 +315,11 @@ class tracer {
   const scene& s_;
   const trace_settings& st_;
   std::vector<detector_locator> frames_;
+  struct meter_disc {
+    vec3 centre, axis;  // the aperture's centre; where the meter looks (unit)
+    double radius2, cos_half;
+  };
+  std::vector<meter_disc> meters_;  // with trace_settings::meters
   std::vector<far_field_locator> far_frames_;
   std::vector<double> cumulative_;
   std::vector<double> source_q_;

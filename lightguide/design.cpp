@@ -159,8 +159,20 @@ void read_solver(const spec_node& root, const std::shared_ptr<spec_context>& ctx
                          "a far_field detector bins the photons that leave the scene, and method "
                          "'path' traces none: use method 'forward', 'sppm' or 'auto'");
   }
-  if (forward && !scn.cameras().empty())
-    root.fail_key("detectors", "luminance cameras and meters need eye paths: method 'auto', 'sppm' or 'path'");
+  // Forward: meters read the photons crossing their apertures; cameras need eye paths.
+  if (forward && !scn.cameras().empty()) {
+    const json& list = root.value()["detectors"];
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string type = list[i].value("type", "");
+      const std::string at = "/detectors/" + std::to_string(i);
+      if (type == "luminance_camera")
+        throw spec_error(root.context().file, at, "a luminance camera needs eye paths: method 'auto', 'sppm' or 'path'");
+      if (type == "luminance_meter" && !(list[i].value("aperture_radius_mm", 0.0) > 0.0))
+        throw spec_error(root.context().file, at + "/aperture_radius_mm",
+                         "method 'forward' counts the photons crossing a meter's aperture: it needs "
+                         "aperture_radius_mm > 0 (a point meter needs eye paths: method 'auto', 'sppm' or 'path')");
+    }
+  }
   try {
     s.check();
   } catch (const std::invalid_argument& e) {

@@ -40,6 +40,17 @@
 //     it (cells without faces are undefined), and the resolved spec lists the frame under
 //     derived. It changes no photon: the faces' optics stay as they are. Not angular_cells;
 //     measure absorbed needs photons (not method path).
+//   irradiance_plane, cylinder_surface and surface_receiver may add luminance ({"direction":
+//     [x, y, z] or "normal", "half_angle_deg": a in [0.001, 90)}, none): each cell also counts
+//     the photons arriving within a of the direction (model space: where a viewer at the
+//     detector looks; "normal": the normal each photon is counted against) and reports
+//     luminance (cd/m^2): their flux over the cell's etendue for the cone, the integral over
+//     its area of the cone's projected solid angle, exact for flat facets (core/detector.h,
+//     core/cone_etendue.h); a CSV column luminance_cd_m2, ID_luminance.png, summary.json's
+//     luminance. Needs photons (not method path). uniformity_of (string, "illuminance"):
+//     "luminance" computes the uniformity metrics on the luminance cells.
+//   luminance_meter under method forward: counts the photons crossing its aperture (it needs
+//     aperture_radius_mm > 0) within its cone: flux over the etendue pi a^2 pi sin^2(half angle).
 //   Both may add angular_cells ([n_theta, n_phi], n_theta in [1, 180], n_phi in [1, 360],
 //     none): the photons counted also binned by the direction they arrive from (theta from
 //     the front normal in equal-angle bins over [0, 90], phi from local x towards y over
@@ -91,7 +102,8 @@ enum class output_kind { irradiance, cylinder, camera, meter, far_field };
 // The files an id writes into the results folder, as analysis/results.cpp write_results names
 // them (temporaries start with '.', which no id does); a meter writes none (its reading is in
 // summary.json). angular: the detector has angular_cells (ID_angular.csv).
-std::vector<std::string> output_names(const std::string& id, output_kind kind, bool angular = false) {
+std::vector<std::string> output_names(const std::string& id, output_kind kind, bool angular = false,
+                                      bool luminance = false) {
   std::vector<std::string> csv;
   if (kind == output_kind::irradiance || kind == output_kind::cylinder)
     csv = {id + ".csv", id + "_profile.csv", id + "_grid.csv"};
@@ -110,6 +122,7 @@ std::vector<std::string> output_names(const std::string& id, output_kind kind, b
     out.push_back(id + ".exr");
     out.push_back(id + ".png");
   }
+  if (luminance) out.push_back(id + "_luminance.png");
   return out;
 }
 
@@ -143,7 +156,7 @@ std::string read_output_id(const spec_node& entry, build_state& st, output_kind 
   for (const auto& d : st.scn.detectors())
     for (const auto& n : output_names(d.id, d.shape == detector_shape::cylinder ? output_kind::cylinder
                                                                                  : output_kind::irradiance,
-                                      d.angular()))
+                                      d.angular(), d.luminance))
       taken.push_back({folded(n), "detector '" + d.id + "'"});
   for (const auto& f : st.scn.far_fields())
     for (const auto& n : output_names(f.id, output_kind::far_field))
@@ -152,9 +165,10 @@ std::string read_output_id(const spec_node& entry, build_state& st, output_kind 
     const output_kind k = c.kind == camera_kind::meter ? output_kind::meter : output_kind::camera;
     for (const auto& n : output_names(c.id, k)) taken.push_back({folded(n), "camera '" + c.id + "'"});
   }
-  const bool angular = (kind == output_kind::irradiance || kind == output_kind::cylinder) &&
-                       entry.value().contains("angular_cells");
-  for (const std::string& n : output_names(id, kind, angular))
+  const bool grid = kind == output_kind::irradiance || kind == output_kind::cylinder;
+  const bool angular = grid && entry.value().contains("angular_cells");
+  const bool luminance = grid && entry.value().contains("luminance");
+  for (const std::string& n : output_names(id, kind, angular, luminance))
     for (const auto& [other, who] : taken)
       if (folded(n) == other)
         entry.fail_key("id", "'" + id + "' would write " + n + ", a file " + who +
@@ -356,6 +370,40 @@ void read_angular_cells(const spec_node& entry, irradiance_detector& d) {
   d.n_phi = int(a[1]);
 }
 
+// luminance: {"direction": [x, y, z] | "normal", "half_angle_deg": a} (core/detector.h), and
+// uniformity_of: illuminance | luminance. Read once the frame and cells are known.
+void read_luminance(const spec_node& entry, irradiance_detector& d) {
+  if (entry.has("luminance")) {
+    const spec_node l = entry.child("luminance");
+    l.require_object();
+    if (solver_method_of(entry) == "path")
+      entry.fail_key("luminance", "counts the photons arriving within its cone, and method 'path' traces none: "
+                                  "use method 'forward', 'sppm' or 'auto' (or a luminance_meter)");
+    if (l.has("direction") && l.value()["direction"].is_string()) {
+      if (l.string("direction") != "normal")
+        l.fail_key("direction", "must be a vector [x, y, z] (where a viewer at the detector looks) or \"normal\"");
+      d.lum_normal = true;
+    } else {
+      d.lum_direction = l.direction("direction");
+    }
+    d.lum_half_angle_deg = l.number_in("half_angle_deg", std::nullopt, min_angle_deg, 90.0, false, true);
+    d.luminance = true;
+    d.compute_luminance_etendue();
+    double total = 0.0;
+    for (double e : d.lum_etendue_mm2_sr) total += e;
+    if (!(total > 0.0))
+      l.fail_key("direction", "the cone around it lies wholly behind the detector's front: no light it counts "
+                              "can arrive from there (the direction is where a viewer at the detector looks)");
+  }
+  const std::string of = entry.string("uniformity_of", "illuminance");
+  if (of == "luminance") {
+    if (!d.luminance) entry.fail_key("uniformity_of", "'luminance' needs a luminance block on the detector");
+    d.uniformity_of_luminance = true;
+  } else if (of != "illuminance") {
+    entry.fail_key("uniformity_of", "unknown quantity '" + of + "' (valid: illuminance, luminance)");
+  }
+}
+
 void read_uniformity_keys(const spec_node& entry, const irradiance_detector& d) {
   if (entry.has("uniformity_targets")) {
     const spec_node t = entry.child("uniformity_targets");
@@ -487,6 +535,7 @@ void read_surface_receiver(const spec_node& entry, build_state& st) {
   d.id = read_output_id(entry, st, d.shape == detector_shape::cylinder ? output_kind::cylinder
                                                                        : output_kind::irradiance);
   read_uniformity_keys(entry, d);
+  read_luminance(entry, d);
   entry.has("derived");  // output only: the frame below
   json frame = {{"shape", d.shape == detector_shape::cylinder ? "cylinder" : "plane"},
                 {"center", {d.center.x(), d.center.y(), d.center.z()}},
@@ -541,6 +590,7 @@ void read_detector_entry(const spec_node& entry, build_state& st) {
   d.absorbing = entry.boolean("absorbing", true);
   if (entry.has("angular_cells")) read_angular_cells(entry, d);
   read_uniformity_keys(entry, d);
+  read_luminance(entry, d);
   st.scn.add_detector(std::move(d));
 }
 

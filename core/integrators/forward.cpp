@@ -14,7 +14,7 @@ namespace {
 class forward_integrator final : public integrator {
  public:
   forward_integrator(const scene& s, const solver_settings& st)
-      : s_(s), st_(st), acc_(empty_trace_result(s, st.batches)) {
+      : s_(s), st_(st), acc_(empty_trace_result(s, st.batches, true)) {
     open_ended_ = st.photons == 0;
     round_ = open_ended_ ? 262'144 : std::max<uint64_t>(65'536, (st.photons + 63) / 64);
   }
@@ -22,7 +22,7 @@ class forward_integrator final : public integrator {
   void restore(const std::string& state) override {
     byte_reader r(state);
     done_ = r.u64();
-    acc_ = read_tallies(r, empty_trace_result(s_, st_.batches));
+    acc_ = read_tallies(r, empty_trace_result(s_, st_.batches, true));
     if (done_ != acc_.ledger.emitted || (!open_ended_ && done_ > st_.photons) || done_ % round_ != 0)
       throw checkpoint_error("checkpoint: photon count does not fit the run");
   }
@@ -34,6 +34,7 @@ class forward_integrator final : public integrator {
     ts.threads = st_.threads;
     ts.max_bounces = st_.max_bounces;
     ts.batches = st_.batches;
+    ts.meters = true;  // luminance meters read the photons crossing their apertures
     ts.cancel = c.cancel;
     bool partial = false;
     const int rounds = open_ended_ ? 0 : int((st_.photons + round_ - 1) / round_);
@@ -119,13 +120,33 @@ class forward_integrator final : public integrator {
                        0.0, de.flux_lm.error / (det.area_mm2() * 1e-6)};
       out.detectors.push_back(std::move(de));
     }
+    // Meters: the flux through the aperture within the cone over its etendue, A pi sin^2(a).
+    size_t m = 0;
+    for (const luminance_camera& cam : s_.cameras()) {
+      if (cam.kind != camera_kind::meter || m >= t.meters.size()) continue;
+      const double s = std::sin(deg_to_rad(cam.half_angle_deg));
+      const double etendue_m2 = pi * cam.aperture_radius_mm * cam.aperture_radius_mm * 1e-6 * pi * s * s;
+      std::vector<double> per_batch;
+      for (int b = 0; b < B; ++b) per_batch.push_back(double(t.meters[m].counts[size_t(b)]));
+      image_estimate img;
+      img.width = img.height = 1;
+      img.mean = from_batches(per_batch, s_.total_flux_lm() / etendue_m2);
+      img.pixels = {img.mean};
+      out.cameras.push_back(std::move(img));
+      ++m;
+    }
   }
 
-  // Largest error bound of a detector flux relative to the flux (per-batch errors).
+  // Largest error bound of a detector flux or a meter's reading relative to it (per-batch
+  // errors).
   double worst_relative_error() const {
     double worst = 0.0;
     const int B = acc_.batches;
-    for (const detector_counts& d : acc_.detectors) {
+    std::vector<const detector_counts*> all;
+    for (const detector_counts& d : acc_.detectors) all.push_back(&d);
+    for (const detector_counts& m : acc_.meters) all.push_back(&m);
+    for (const detector_counts* dp : all) {
+      const detector_counts& d = *dp;
       std::vector<double> x;
       for (int b = 0; b < B; ++b) {
         uint64_t n = 0;

@@ -236,6 +236,7 @@ class merging_integrator final : public integrator {
     base_.detectors = t.detectors;
     base_.far_fields = t.far_fields;
     base_.angular = t.angular;
+    base_.luminance = t.luminance;
     base_.batch_photons = t.batch_photons;
     base_.segments = t.segments;
     if (!r.at_end()) throw checkpoint_error("checkpoint has trailing bytes");
@@ -877,6 +878,7 @@ class merging_integrator final : public integrator {
     r.detectors = std::move(total.detectors);
     r.far_fields = std::move(total.far_fields);
     r.angular = std::move(total.angular);
+    r.luminance = std::move(total.luminance);
     r.segments = total.segments;
     return r;
   }
