@@ -2,6 +2,7 @@ add_library(lightguide_core
   detector.cpp
   exr_image.cpp
   input_file.cpp
+  memory_budget.cpp
   fresnel.cpp
   interface.cpp
   material.cpp
@@ -39,6 +40,6 @@ add_library(lightguide_core
 target_include_directories(lightguide_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(PNG REQUIRED)  # libpng: the PNG maps and camera images
 target_link_libraries(lightguide_core PUBLIC embree Eigen3::Eigen TBB::tbb PRIVATE OpenEXR::OpenEXR PNG::PNG)
-target_sources(lightguide_core PRIVATE far_field.cpp photometric_file.cpp)
+target_sources(lightguide_core PRIVATE far_field.cpp photometric_file.cpp text_lines.cpp)
 target_sources(lightguide_core PRIVATE photometric_distribution.cpp sources/photometric.cpp)
 target_sources(lightguide_core PRIVATE ray_file.cpp ray_file_text.cpp ray_file_binary.cpp sources/ray_file.cpp)

@@ -9,8 +9,11 @@
 // 8-point Gauss-Legendre in gamma, exact to ~1e-14 for cells up to 180 deg), picked by its
 // flux; inside a cell C uniform and cos(gamma) uniform (the cell's solid-angle measure), kept
 // with probability I / (the cell's largest corner), so kept samples have density I sin(gamma).
+// Every intensity must be finite after scaling (else the constructor throws), and a sample
+// takes at most max_sample_attempts tries, so sampling always ends.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "core/photometric_file.h"
@@ -34,6 +37,12 @@ class photometric_distribution {
   angles sample(pcg32& rng) const;
   // The full table sampled (symmetry none, C-planes 0 ... 360, candela scaled).
   const photometric_table& table() const { return t_; }
+  // Bytes a distribution of table t holds at most (its symmetries expanded), for the memory
+  // budget before it is built.
+  static uint64_t memory_bytes(const photometric_table& t);
+  // Rejection tries per sample before the cell's brightest corner is taken (never reached
+  // for a finite table; core/photometric_distribution.cpp).
+  static constexpr int max_sample_attempts = 1000;
 
  private:
   double cell_flux(size_t i, size_t j, double ca, double cb, double ga, double gb) const;

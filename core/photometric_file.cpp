@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "core/text_lines.h"
+
 namespace lg {
 namespace {
 
@@ -114,50 +116,86 @@ namespace {
 
 std::string at_line(const std::string& file, int line) { return file + ":" + std::to_string(line) + ": "; }
 
-// Whitespace- and comma-separated numbers with the line each came from.
+// %g: a tiny or huge value reads as itself, not as 0.000000.
+std::string general(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+// Whitespace- and comma-separated numbers with the line each came from, read one at a time
+// from the text (nothing is stored: a file of millions of values costs only its table).
 struct number_stream {
-  std::vector<std::pair<double, int>> v;
-  size_t pos = 0;
+  line_cursor lines;
+  std::string_view rest;  // what is left of the current line
   std::string file;
-  int last_line = 0;
-  double next(const char* what) {
-    if (pos >= v.size()) throw photometric_error(at_line(file, last_line) + "ends before " + what);
-    return v[pos++].first;
+  int last_line = 0;      // the line of the last token read (or of the TILT line)
+  std::string_view peeked;
+  int peeked_line = 0;
+  bool has_peeked = false;
+
+  number_stream(std::string_view text, std::string f, int first_line) : lines(text), file(std::move(f)), last_line(first_line) {}
+
+  static bool separator(char c) { return c == ' ' || c == '\t' || c == ',' || c == '\f' || c == '\v'; }
+  // The next token and its line; false at the end of the text.
+  bool peek(std::string_view& tok, int& line) {
+    if (has_peeked) return tok = peeked, line = peeked_line, true;
+    for (;;) {
+      size_t i = 0;
+      while (i < rest.size() && separator(rest[i])) ++i;
+      if (i < rest.size()) {
+        size_t j = i;
+        while (j < rest.size() && !separator(rest[j])) ++j;
+        peeked = rest.substr(i, j - i);
+        rest = rest.substr(j);
+        peeked_line = lines.line_number();
+        has_peeked = true;
+        return tok = peeked, line = peeked_line, true;
+      }
+      if (!lines.next(rest)) return false;
+    }
   }
-  int line() const { return pos < v.size() ? v[pos].second : last_line; }
+  bool at_end() {
+    std::string_view t;
+    int l;
+    return !peek(t, l);
+  }
+  double next(const char* what) {
+    std::string_view tok;
+    int l = 0;
+    if (!peek(tok, l)) throw photometric_error(at_line(file, last_line) + "ends before " + what);
+    has_peeked = false;
+    last_line = l;
+    return parse_number(tok, file, l, what);
+  }
+  int line() {
+    std::string_view t;
+    int l = last_line;
+    return peek(t, l) ? l : last_line;
+  }
   // A count: a positive integer up to max.
   size_t count(const char* what, double max) {
     const int l = line();
     const double x = next(what);
     if (!(x >= 1.0 && x <= max && x == std::floor(x)))
       throw photometric_error(at_line(file, l) + what + " must be an integer from 1 to " +
-                              std::to_string(int64_t(max)) + ", got " + fixed(x, 3));
+                              std::to_string(int64_t(max)) + ", got " + general(x));
     return size_t(x);
+  }
+  static double parse_number(std::string_view tok, const std::string& file, int line, const char* what) {
+    const std::string t(tok);
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0' || !std::isfinite(v))
+      throw photometric_error(at_line(file, line) + what + ": not a number: '" + printable_excerpt(tok) + "'");
+    return v;
   }
 };
 
-std::vector<std::string> split_lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) {
-    if (!l.empty() && l.back() == '\r') l.pop_back();
-    lines.push_back(l);
-  }
-  return lines;
-}
-
-std::string trim(std::string s) {
-  s.erase(0, s.find_first_not_of(" \t"));
-  s.erase(s.find_last_not_of(" \t") + 1);
-  return s;
-}
-
-double parse_number(const std::string& tok, const std::string& file, int line, const char* what) {
-  char* end = nullptr;
-  const double v = std::strtod(tok.c_str(), &end);
-  if (tok.empty() || *end != '\0' || !std::isfinite(v))
-    throw photometric_error(at_line(file, line) + what + ": not a number: '" + tok + "'");
-  return v;
+std::string trim(std::string_view s) {
+  const size_t a = s.find_first_not_of(" \t");
+  if (a == std::string_view::npos) return "";
+  return std::string(s.substr(a, s.find_last_not_of(" \t") + 1 - a));
 }
 
 // Angles strictly ascending within [lo, hi]; lines[i] is where angle i was read.
@@ -166,7 +204,7 @@ void check_angles(const std::vector<double>& a, const std::vector<int>& lines, d
   for (size_t i = 0; i < a.size(); ++i) {
     if (a[i] < lo || a[i] > hi)
       throw photometric_error(at_line(file, lines[i]) + what + " must lie in [" + fixed(lo, 0) + ", " +
-                              fixed(hi, 0) + "], got " + fixed(a[i], 4));
+                              fixed(hi, 0) + "], got " + general(a[i]));
     if (i > 0 && !(a[i] > a[i - 1]))
       throw photometric_error(at_line(file, lines[i]) + what + " must ascend: " + fixed(a[i], 4) +
                               " after " + fixed(a[i - 1], 4));
@@ -208,29 +246,29 @@ const char* to_string(c_symmetry s) {
 }
 
 photometric_table read_ies(const std::string& text, const std::string& file) {
-  const std::vector<std::string> lines = split_lines(text);
   photometric_table t;
-  size_t i = 0;
-  for (; i < lines.size(); ++i) {
-    const std::string& l = lines[i];
-    if (l.rfind("TILT=", 0) == 0 || l.rfind("TILT =", 0) == 0) break;
-    if (l.rfind("[LUMINAIRE]", 0) == 0) t.luminaire = trim(l.substr(11));
-    if (l.rfind("[TEST]", 0) == 0) t.test = trim(l.substr(6));
+  // The keyword lines up to TILT=; the numbers follow it.
+  line_cursor header(text);
+  std::string_view kw;
+  bool found = false;
+  while (header.next(kw)) {
+    if (kw.substr(0, 5) == "TILT=" || kw.substr(0, 6) == "TILT =") {
+      found = true;
+      break;
+    }
+    if (kw.substr(0, 11) == "[LUMINAIRE]") t.luminaire = trim(kw.substr(11));
+    if (kw.substr(0, 6) == "[TEST]") t.test = trim(kw.substr(6));
   }
-  if (i == lines.size()) throw photometric_error(file + ": no TILT= line (not an IES LM-63 file)");
-  std::string tilt = lines[i].substr(lines[i].find('=') + 1);
-  tilt = trim(tilt);
+  if (!found) throw photometric_error(file + ": no TILT= line (not an IES LM-63 file)");
+  const int tilt_line = header.line_number();
+  const std::string tilt = trim(kw.substr(kw.find('=') + 1));
   if (tilt != "NONE" && tilt != "INCLUDE")
-    throw photometric_error(at_line(file, int(i + 1)) + "TILT=" + tilt +
+    throw photometric_error(at_line(file, tilt_line) + "TILT=" + printable_excerpt(tilt) +
                             ": a separate tilt file is not supported (TILT=NONE or TILT=INCLUDE are)");
-  number_stream n{{}, 0, file, int(i + 1)};
-  for (size_t k = i + 1; k < lines.size(); ++k) {
-    std::string l = lines[k];
-    std::replace(l.begin(), l.end(), ',', ' ');
-    std::istringstream ls(l);
-    for (std::string tok; ls >> tok;) n.v.push_back({parse_number(tok, file, int(k + 1), "value"), int(k + 1)});
-    n.last_line = int(k + 1);
-  }
+  // The numbers: the rest of the text after the TILT line, line numbers going on from it.
+  number_stream n(std::string_view(text), file, tilt_line);
+  for (int k = 0; k < tilt_line; ++k) n.lines.next(n.rest);
+  n.rest = {};
 
   // TILT=INCLUDE: geometry, N, N angles, N factors. The table is photometered at tilt 0.
   double tilt_factor = 1.0;
@@ -241,7 +279,12 @@ photometric_table read_ies(const std::string& text, const std::string& file) {
     std::vector<int> al;
     for (size_t k = 0; k < nt; ++k) al.push_back(n.line()), a.push_back(n.next("the tilt angles"));
     check_angles(a, al, -90.0, 180.0, file, "tilt angles");
-    for (size_t k = 0; k < nt; ++k) f.push_back(n.next("the tilt multiplying factors"));
+    for (size_t k = 0; k < nt; ++k) {
+      const int fl = n.line();
+      f.push_back(n.next("the tilt multiplying factors"));
+      if (f.back() < 0.0)
+        throw photometric_error(at_line(file, fl) + "tilt multiplying factors must be >= 0, got " + general(f.back()));
+    }
     if (!(a.front() <= 0.0 && a.back() >= 0.0))
       throw photometric_error(at_line(file, al.front()) + "tilt angles must cover 0 (the tilt the table was measured at)");
     size_t k = 0;
@@ -273,14 +316,16 @@ photometric_table read_ies(const std::string& text, const std::string& file) {
   if (units != 1.0 && units != 2.0)
     throw photometric_error(at_line(file, units_line) + "units type must be 1 (feet) or 2 (metres), got " + fixed(units, 3));
   const double to_mm = units == 1.0 ? 304.8 : 1000.0;
+  const int width_line = n.line();
   const double w = n.next("the width") * to_mm, l = n.next("the length") * to_mm;
   n.next("the height");
   char desc[160];
-  std::snprintf(desc, sizeof desc, "width %g mm, length %g mm (line %d)", w, l, units_line);
+  std::snprintf(desc, sizeof desc, "width %g mm, length %g mm (line %d)", w, l, width_line);
   t.opening.description = desc;
-  if (w < 0.0 && l < 0.0 && near(w, l)) t.opening = {luminous_opening::disc, -w, -l, desc};
-  else if (w > 0.0 && l > 0.0) t.opening = {luminous_opening::rect, w, l, desc};
-  else if (w < 0.0 || l < 0.0) t.opening = {luminous_opening::other, w, l, desc};
+  t.opening.line = width_line;
+  if (w < 0.0 && l < 0.0 && near(w, l)) t.opening = {luminous_opening::disc, -w, -l, desc, width_line};
+  else if (w > 0.0 && l > 0.0) t.opening = {luminous_opening::rect, w, l, desc, width_line};
+  else if (w < 0.0 || l < 0.0) t.opening = {luminous_opening::other, w, l, desc, width_line};
   const int ballast_line = n.line();
   const double ballast = n.next("the ballast factor");
   if (!(ballast > 0.0)) throw photometric_error(at_line(file, ballast_line) + "the ballast factor must be > 0");
@@ -296,10 +341,15 @@ photometric_table read_ies(const std::string& text, const std::string& file) {
   for (size_t k = 0; k < nv * nh; ++k) {
     const int line = n.line();
     const double v = n.next("the candela values");
-    if (v < 0.0) throw photometric_error(at_line(file, line) + "candela values must be >= 0, got " + fixed(v, 4));
-    t.candela.push_back(v * multiplier * ballast * tilt_factor);
+    if (v < 0.0) throw photometric_error(at_line(file, line) + "candela values must be >= 0, got " + general(v));
+    const double cd = v * multiplier * ballast * tilt_factor;
+    if (!std::isfinite(cd))
+      throw photometric_error(at_line(file, line) + "candela value " + general(v) + " x multiplier " +
+                              general(multiplier) + " x ballast factor " + general(ballast) +
+                              " is beyond double precision");
+    t.candela.push_back(cd);
   }
-  if (n.pos != n.v.size())
+  if (!n.at_end())
     throw photometric_error(at_line(file, n.line()) + "numbers after the " + std::to_string(nv * nh) +
                             " candela values (" + std::to_string(nv) + " vertical x " + std::to_string(nh) +
                             " horizontal angles)");
@@ -307,27 +357,37 @@ photometric_table read_ies(const std::string& text, const std::string& file) {
 }
 
 photometric_table read_ldt(const std::string& text, const std::string& file) {
-  const std::vector<std::string> lines = split_lines(text);
-  size_t k = 0;
-  const auto take = [&](const char* what) -> std::string {
-    if (k >= lines.size()) throw photometric_error(at_line(file, int(k)) + "ends before " + what);
-    return lines[k++];
+  line_cursor lines(text);
+  int k = 0;  // the line last taken
+  std::string_view pending;  // a line looked at but not taken (blank dimension lines)
+  bool has_pending = false;
+  const auto take = [&](const char* what) -> std::string_view {
+    std::string_view l;
+    if (has_pending) {
+      has_pending = false;
+      l = pending;
+    } else if (!lines.next(l)) {
+      throw photometric_error(at_line(file, k) + "ends before " + what);
+    }
+    k = lines.line_number();
+    return l;
   };
   // One number a line; a decimal comma (common in European files) reads as a point.
   const auto number = [&](const char* what) {
     std::string s = trim(take(what));
     if (s.find('.') == std::string::npos) std::replace(s.begin(), s.end(), ',', '.');
-    return parse_number(s, file, int(k), what);
+    return number_stream::parse_number(s, file, k, what);
   };
   const auto dimension = [&](const char* what) {  // blank dimension lines mean 0
-    if (k < lines.size() && trim(lines[k]).empty()) return ++k, 0.0;
+    if (!has_pending && lines.next(pending)) has_pending = true;
+    if (has_pending && trim(pending).empty()) return take(what), 0.0;
     return number(what);
   };
   const auto integer = [&](const char* what, double lo, double hi) {
     const double x = number(what);
     if (!(x >= lo && x <= hi && x == std::floor(x)))
-      throw photometric_error(at_line(file, int(k)) + what + " must be an integer from " + fixed(lo, 0) +
-                              " to " + fixed(hi, 0) + ", got " + fixed(x, 3));
+      throw photometric_error(at_line(file, k) + what + " must be an integer from " + fixed(lo, 0) +
+                              " to " + fixed(hi, 0) + ", got " + general(x));
     return size_t(x);
   };
   photometric_table t;
@@ -344,8 +404,8 @@ photometric_table read_ldt(const std::string& text, const std::string& file) {
   if ((isym == 2 && mc % 2 != 0) || ((isym == 3 || isym == 4) && mc % 4 != 0))
     throw photometric_error(at_line(file, mc_line) + "Mc = " + std::to_string(mc) + " does not suit symmetry " +
                             std::to_string(isym) + " (needs a multiple of " + (isym == 2 ? "2" : "4") + ")");
-  t.test = take("the measurement report");
-  t.luminaire = take("the luminaire name");
+  t.test = std::string(take("the measurement report"));
+  t.luminaire = std::string(take("the luminaire name"));
   for (int i = 10; i <= 12; ++i) take("the luminaire data");
   for (int i = 13; i <= 15; ++i) dimension("the luminaire dimensions");
   const int dim_line = int(k + 1);
@@ -355,13 +415,14 @@ photometric_table read_ldt(const std::string& text, const std::string& file) {
   char desc[160];
   std::snprintf(desc, sizeof desc, "luminous area length %g mm, width %g mm (line %d)", len, wid, dim_line);
   t.opening.description = desc;
-  if (len > 0.0 && wid == 0.0) t.opening = {luminous_opening::disc, len, len, desc};
-  else if (len > 0.0 && wid > 0.0) t.opening = {luminous_opening::rect, wid, len, desc};
-  else if (len < 0.0 || wid < 0.0) t.opening = {luminous_opening::other, wid, len, desc};
+  t.opening.line = dim_line;
+  if (len > 0.0 && wid == 0.0) t.opening = {luminous_opening::disc, len, len, desc, dim_line};
+  else if (len > 0.0 && wid > 0.0) t.opening = {luminous_opening::rect, wid, len, desc, dim_line};
+  else if (len < 0.0 || wid < 0.0) t.opening = {luminous_opening::other, wid, len, desc, dim_line};
   t.downward_percent = number("the downward flux fraction");
   t.lor_percent = number("the light output ratio");
   const double factor = number("the conversion factor");
-  if (!(factor > 0.0)) throw photometric_error(at_line(file, int(k)) + "the conversion factor must be > 0");
+  if (!(factor > 0.0)) throw photometric_error(at_line(file, k) + "the conversion factor must be > 0");
   number("the tilt");
   const size_t sets = integer("the number of lamp sets", 1, 20);
   double flux = 0.0;
@@ -369,16 +430,19 @@ photometric_table read_ldt(const std::string& text, const std::string& file) {
     const double lamps = number("the number of lamps");
     if (s == 0) t.absolute = lamps < 0.0;
     take("the lamp type");
-    flux += number("the lamp flux");
+    const double f = number("the lamp flux");
+    // A negative lamp count marks absolute photometry; a negative flux is no lamp at all.
+    if (f < 0.0) throw photometric_error(at_line(file, k) + "the lamp flux must be >= 0, got " + general(f));
+    flux += f;
     for (int i = 0; i < 3; ++i) take("the lamp data");
   }
-  if (!(flux > 0.0)) throw photometric_error(at_line(file, int(k)) + "the total lamp flux must be > 0");
+  if (!(flux > 0.0)) throw photometric_error(at_line(file, k) + "the total lamp flux must be > 0");
   t.lamp_flux_lm = flux;
   for (int i = 0; i < 10; ++i) take("the direct ratios");
   std::vector<double> c;
   std::vector<int> cl, gl;
-  for (size_t i = 0; i < mc; ++i) c.push_back(number("the C angles")), cl.push_back(int(k));
-  for (size_t i = 0; i < ng; ++i) t.gamma_deg.push_back(number("the gamma angles")), gl.push_back(int(k));
+  for (size_t i = 0; i < mc; ++i) c.push_back(number("the C angles")), cl.push_back(k);
+  for (size_t i = 0; i < ng; ++i) t.gamma_deg.push_back(number("the gamma angles")), gl.push_back(k);
   check_angles(t.gamma_deg, gl, 0.0, 180.0, file, "gamma angles");
   if (isym != 1) {
     check_angles(c, cl, 0.0, 360.0, file, "C angles");
@@ -403,14 +467,20 @@ photometric_table read_ldt(const std::string& text, const std::string& file) {
   for (auto& p : stored)
     for (size_t g = 0; g < ng; ++g) {
       const double v = number("the intensities");
-      if (v < 0.0) throw photometric_error(at_line(file, int(k)) + "intensities must be >= 0, got " + fixed(v, 4));
-      p.push_back(v * flux / 1000.0 * factor);
+      if (v < 0.0) throw photometric_error(at_line(file, k) + "intensities must be >= 0, got " + general(v));
+      const double cd = v * flux / 1000.0 * factor;
+      if (!std::isfinite(cd))
+        throw photometric_error(at_line(file, k) + "intensity " + general(v) + " cd/klm x lamp flux " + general(flux) +
+                                " lm x conversion factor " + general(factor) + " is beyond double precision");
+      p.push_back(cd);
     }
-  for (size_t i = k; i < lines.size(); ++i)
-    if (!trim(lines[i]).empty())
-      throw photometric_error(at_line(file, int(i + 1)) + "lines after the " + std::to_string(planes * ng) +
+  for (std::string_view rest; has_pending || lines.next(rest);) {
+    if (has_pending) rest = pending, has_pending = false;
+    if (!trim(rest).empty())
+      throw photometric_error(at_line(file, lines.line_number()) + "lines after the " + std::to_string(planes * ng) +
                               " intensities (" + std::to_string(planes) + " C-planes x " + std::to_string(ng) +
                               " gamma angles for symmetry " + std::to_string(isym) + ")");
+  }
   switch (isym) {
     case 0: t.symmetry = c_symmetry::none, t.c_deg = c; break;
     case 1: t.symmetry = c_symmetry::rotational, t.c_deg = {0.0}; break;
@@ -489,8 +559,10 @@ photometric_table expand_symmetry(const photometric_table& t) {
   const std::vector<double>& s = t.c_deg;
   for (double x : c) {
     const double f = fold(x);
-    size_t i = 0;
-    while (i + 1 < s.size() && s[i + 1] <= f + 1e-9) ++i;
+    // The last stored plane at or before f (the first when none is): a binary search, as
+    // a file may hold 100,000 planes.
+    const size_t above = size_t(std::upper_bound(s.begin(), s.end(), f + 1e-9) - s.begin());
+    const size_t i = above == 0 ? 0 : above - 1;
     const double c0 = s[i];
     const bool wrap = i + 1 == s.size();  // beyond the last stored plane (only `none` gets here)
     const double c1 = wrap ? 360.0 : s[i + 1];

@@ -54,6 +54,7 @@ struct luminous_opening {
   enum shape_kind { point, rect, disc, other } shape = point;  // other: not a flat rect or disc
   double width_mm = 0.0, length_mm = 0.0;                       // disc: both the diameter
   std::string description;                                      // what the file said, for messages
+  int line = 0;                                                 // where the file gives it
 };
 
 struct photometric_table {

@@ -35,8 +35,21 @@ struct ray_set {
   bool has_wavelength = false;
   double mm_per_unit = 0.0;      // the file's own length unit, 0 when it does not say
   double header_flux_lm = std::numeric_limits<double>::quiet_NaN();  // binary headers, NaN: none
+  // Where ray k came from, for messages about it after reading: text, its line
+  // (line_of[k]); binary, its record at data_offset + k * record_bytes.
+  std::vector<uint32_t> line_of;
+  uint64_t data_offset = 0, record_bytes = 0;
   double flux_sum() const;
+  // "line 12" (text) or "ray 7 (byte 36732)" (binary).
+  std::string location(size_t k) const;
 };
+
+// At most how many rays the bytes can hold in that format (text: its lines; binary: the
+// header's count, checked against the size), without reading them: what the memory budget is
+// checked against before anything is built. Throws ray_file_error as the readers do.
+uint64_t ray_capacity(const std::string& bytes, const std::string& path, const std::string& format);
+// Bytes a ray set of n rays and its source hold (records, line numbers, cumulative flux).
+inline uint64_t ray_set_memory_bytes(uint64_t n) { return n * (sizeof(ray_record) + 4 + 8); }
 
 // format: "auto" (TM-25 by its "TM25" signature, LightTools by "LTRF", else text), "text",
 // "tm25" or "lighttools". `path` names the file in messages only. Throws ray_file_error; an
@@ -45,6 +58,9 @@ ray_set read_ray_file(const std::string& bytes, const std::string& path, const s
 ray_set read_text_rays(const std::string& text, const std::string& path);
 ray_set read_tm25_rays(const std::string& bytes, const std::string& path);
 ray_set read_lighttools_rays(const std::string& bytes, const std::string& path);
+// The binary headers' ray counts, checked against the file's size.
+uint64_t tm25_ray_count(const std::string& bytes, const std::string& path);
+uint64_t lighttools_ray_count(const std::string& bytes, const std::string& path);
 
 // Validates and normalises one ray's direction; `where` prefixes the message.
 void finish_ray(ray_record& r, double dx, double dy, double dz, const std::string& where);

@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "core/ray_file.h"
+#include "core/text_lines.h"
 
 namespace lg {
 namespace {
@@ -58,19 +59,18 @@ ray_set read_text_rays(const std::string& text, const std::string& path) {
   ray_set out;
   out.format = "text";
   std::vector<int> layout;  // file column -> ray column
-  size_t pos = 0;
-  int line_no = 0;
   bool first = true;
-  while (pos <= text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  // Lines end in \n, \r\n or a lone \r; a byte-order mark is skipped (core/text_lines.h).
+  line_cursor lines(text);
+  const uint64_t capacity = ray_capacity(text, path, "text");
+  out.rays.reserve(size_t(capacity));
+  out.line_of.reserve(size_t(capacity));
+  for (std::string_view line; lines.next(line);) {
+    const int line_no = lines.line_number();
     const std::vector<std::string_view> f = split(line);
     if (f.empty()) continue;
-    const std::string where = path + ": line " + std::to_string(line_no);
+    // Made only for a message: a string per ray would cost more than the reading.
+    const auto where = [&] { return path + ": line " + std::to_string(line_no); };
     // The header: a first line that starts with a name (a letter) names the columns.
     if (first && (std::isalpha(static_cast<unsigned char>(f[0][0])) || f[0][0] == '_') &&
         f[0] != "inf" && f[0] != "nan") {
@@ -79,39 +79,44 @@ ray_set read_text_rays(const std::string& text, const std::string& path) {
       for (std::string_view name : f) {
         const int c = column_of(std::string(name));
         if (c < 0)
-          throw ray_file_error(where + ": unknown column name '" + std::string(name) +
+          throw ray_file_error(where() + ": unknown column name '" + printable_excerpt(name) +
                                "' (valid: x, y, z, dx|kx|l, dy|ky|m, dz|kz|n, flux|flux_lm|power, "
                                "wavelength_nm|wavelength|lambda)");
-        if (seen[c]) throw ray_file_error(where + ": column '" + column_names[c] + "' named twice");
+        if (seen[c]) throw ray_file_error(where() + ": column '" + column_names[c] + "' named twice");
         seen[c] = true;
         layout.push_back(c);
       }
       for (int c = 0; c < c_wavelength; ++c)
-        if (!seen[c]) throw ray_file_error(where + ": no column '" + column_names[c] + "'");
+        if (!seen[c]) throw ray_file_error(where() + ": no column '" + column_names[c] + "'");
       out.has_wavelength = seen[c_wavelength];
       continue;
     }
     if (first) {
       first = false;
       if (f.size() != 7 && f.size() != 8)
-        throw ray_file_error(where + ": " + std::to_string(f.size()) +
+        throw ray_file_error(where() + ": " + std::to_string(f.size()) +
                              " fields; a ray is x y z dx dy dz flux [wavelength_nm] (or name the "
                              "columns in a first line)");
       for (int c = 0; c < int(f.size()); ++c) layout.push_back(c);
       out.has_wavelength = f.size() == 8;
     }
     if (f.size() != layout.size())
-      throw ray_file_error(where + ": " + std::to_string(f.size()) + " fields, expected " +
+      throw ray_file_error(where() + ": " + std::to_string(f.size()) + " fields, expected " +
                            std::to_string(layout.size()));
     double v[c_count] = {0, 0, 0, 0, 0, 0, 0, std::nan("")};
     for (size_t k = 0; k < f.size(); ++k)
       if (!parse_number(f[k], v[layout[k]]))
-        throw ray_file_error(where + ": field '" + column_names[layout[k]] + "': '" + std::string(f[k]) +
+        throw ray_file_error(where() + ": field '" + column_names[layout[k]] + "': '" + printable_excerpt(f[k]) +
                              "' is not a finite number");
-    if (v[c_flux] < 0.0) throw ray_file_error(where + ": field 'flux': must be >= 0");
+    if (v[c_flux] < 0.0) throw ray_file_error(where() + ": field 'flux': must be >= 0");
     ray_record r{float(v[c_x]), float(v[c_y]), float(v[c_z]), 0, 0, 0, float(v[c_flux]), float(v[c_wavelength])};
-    finish_ray(r, v[c_dx], v[c_dy], v[c_dz], where);
+    try {
+      finish_ray(r, v[c_dx], v[c_dy], v[c_dz], "");
+    } catch (const ray_file_error& e) {
+      throw ray_file_error(where() + e.what());
+    }
     out.rays.push_back(r);
+    out.line_of.push_back(uint32_t(line_no));
   }
   if (out.rays.empty()) throw ray_file_error(path + ": no rays");
   return out;

@@ -1,8 +1,11 @@
 #include "lightguide/scene_checks.h"
 #include "lightguide/design.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+
+#include <tbb/info.h>
 
 #include "core/input_file.h"
 #include "lightguide/spec_build.h"
@@ -12,37 +15,50 @@ namespace lg {
 namespace {
 
 // Detector memory: every cell and pixel holds estimates, and the photon tracers keep one
-// counter per cell and batch in each worker thread. Both are capped so that a typo in "cells"
-// or "batches" is an error naming the detector, not an allocation of tens of gigabytes.
+// counter per cell (detector, far-field and angular) and batch in each worker thread, plus
+// the merged copies (core/memory_budget.h). The cells are capped in all, the counters by the
+// memory budget for all threads together, so that a typo in "cells" or "batches" is an error
+// naming the detector, not an allocation of tens of gigabytes.
 constexpr uint64_t max_cells = 4096ull * 4096ull;    // all detectors and cameras together
-constexpr uint64_t max_batch_counters = 1ull << 26;  // 512 MiB of counters per thread
 
-void check_detector_budget(const spec_node& root, const solver_settings& s) {
-  if (!root.has("detectors")) return;
+uint64_t cells_of(const json& e, const char* key) {
+  return e.contains(key) && e[key].is_array() && e[key].size() == 2
+             ? e[key][0].get<uint64_t>() * e[key][1].get<uint64_t>()
+             : 0;
+}
+
+// Counter bytes of one copy (one thread's tallies), checked detector by detector against
+// the budget for one worker thread (the least a run takes).
+uint64_t check_detector_budget(const spec_node& root, const solver_settings& s) {
+  if (!root.has("detectors")) return 0;
   const json& list = root.value()["detectors"];
   uint64_t cells = 0, tallied = 0;
+  const memory_budget& budget = root.context().budget;
   for (size_t i = 0; i < list.size(); ++i) {
     const json& e = list[i];
     const char* key = e.contains("cells") ? "cells" : e.contains("pixels") ? "pixels" : nullptr;
     if (!key) continue;
     // Read and range-checked by the detector reader already.
-    const uint64_t n = e[key][0].get<uint64_t>() * e[key][1].get<uint64_t>();
+    const uint64_t n = cells_of(e, key);
     cells += n;
-    if (std::string(key) == "cells" && s.method != solver_method::path) tallied += n;
+    if (std::string(key) == "cells" && s.method != solver_method::path) tallied += n + cells_of(e, "angular_cells");
     const std::string at = "/detectors/" + std::to_string(i) + "/" + key;
     if (cells > max_cells)
       throw spec_error(root.context().file, at,
                        "the detectors and cameras hold " + std::to_string(cells) +
                            " cells and pixels up to here (at most " + std::to_string(max_cells) +
                            " in all)");
-    if (tallied * uint64_t(s.batches) > max_batch_counters)
-      throw spec_error(
-          root.context().file, at,
-          std::to_string(tallied) + " detector cells x " + std::to_string(s.batches) +
-              " batches need " + std::to_string(tallied * uint64_t(s.batches) / 131072) +
-              " MiB of counters per thread (at most " +
-              std::to_string(max_batch_counters / 131072) + "): use fewer cells or batches");
+    const uint64_t copy = 8 * tallied * uint64_t(s.batches);
+    if (!budget.fits(copy * (1 + counter_copies)))
+      throw spec_error(root.context().file, at,
+                       std::to_string(tallied) + " detector cells x " + std::to_string(s.batches) +
+                           " batches need " + memory_text(copy) + " of counters per thread and " +
+                           memory_text(copy * (1 + counter_copies)) + " on one thread with the merged copies" +
+                           (budget.used() > 0 ? " besides the " + memory_text(budget.used()) + " the spec's files take" : "") +
+                           ", beyond lightguide's memory budget of " + memory_text(budget.limit()) +
+                           " (all threads together): use fewer cells or batches");
   }
+  return 8 * tallied * uint64_t(s.batches);
 }
 
 void read_solver(const spec_node& root, const std::shared_ptr<spec_context>& ctx, const scene& scn,
@@ -170,6 +186,63 @@ void read_solver(const spec_node& root, const std::shared_ptr<spec_context>& ctx
 
 }  // namespace
 
+uint64_t run_photon_total(const solver_settings& s) {
+  if (s.method == solver_method::path) return 0;
+  if (s.method == solver_method::forward) return s.photons;
+  return s.passes > 0 && s.photons_per_pass > 0 ? uint64_t(s.passes) * s.photons_per_pass : 0;
+}
+
+void check_ray_file_limits(const design& d, uint64_t total, const std::string& given) {
+  const std::string by = given.empty() ? "solver photons" : given;
+  for (const ray_file_limit& r : d.ray_limits) {
+    if (r.reuse) continue;
+    if (total > r.rays)
+      throw spec_error(d.file, r.pointer,
+                       r.file + " holds " + std::to_string(r.rays) + " rays, and the run traces " +
+                           std::to_string(total) + " photons" + (given.empty() ? "" : " (" + given + ")") +
+                           ": rays are taken without replacement, so lower " + by + " to at most " +
+                           std::to_string(r.rays) + " or set \"reuse\": true");
+    if (total == 0)
+      throw spec_error(d.file, r.pointer,
+                       r.file + " holds " + std::to_string(r.rays) + " rays, and the run's photon count is "
+                       "not fixed (time_limit_s, target_error or a pass size the program picks): give solver "
+                       "photons (at most " + std::to_string(r.rays) + ") or set \"reuse\": true to reuse "
+                       "the rays once the file is exhausted");
+  }
+}
+
+void fit_threads_to_budget(design& d, const std::string& given) {
+  if (d.counter_bytes == 0) return;
+  const uint64_t room = memory_budget_bytes - std::min(memory_budget_bytes, d.budget_used);
+  const uint64_t fit = room / d.counter_bytes;  // copies that fit; at least 1 + counter_copies (checked)
+  const uint64_t most = fit > counter_copies ? fit - counter_copies : 0;
+  if (d.solver.threads == 0) {
+    // All cores, as many as the counters leave room for (results never depend on threads).
+    const uint64_t cores = uint64_t(tbb::info::default_concurrency());
+    if (cores > most) d.solver.threads = int(std::max<uint64_t>(1, most));
+    return;
+  }
+  if (uint64_t(d.solver.threads) > most)
+    throw spec_error(d.file + ": " + (given == "solver threads" ? "/solver/threads" : given) + ": " +
+                     std::to_string(d.solver.threads) + " threads need " + memory_text(d.counter_bytes) + " of detector counters each, " +
+                         memory_text(d.counter_bytes * (uint64_t(d.solver.threads) + counter_copies)) +
+                         " with the merged copies, beyond lightguide's memory budget of " +
+                         memory_text(memory_budget_bytes) + " (all threads together): at most " +
+                         std::to_string(most) + " threads fit, or use fewer cells or batches");
+}
+
+json with_absolute_paths(json spec, const std::string& base_dir) {
+  const std::filesystem::path base = std::filesystem::absolute(base_dir.empty() ? "." : base_dir);
+  for (const char* list : {"geometry", "sources"}) {
+    if (!spec.is_object() || !spec.contains(list) || !spec[list].is_array()) continue;
+    for (json& e : spec[list])
+      if (e.is_object() && e.contains("file") && e["file"].is_string() &&
+          std::filesystem::path(e["file"].get<std::string>()).is_relative())
+        e["file"] = (base / e["file"].get<std::string>()).lexically_normal().string();
+  }
+  return spec;
+}
+
 design load_design(const std::string& path) {
   std::string text;
   try {
@@ -214,7 +287,11 @@ design load_design_from_text(const std::string& text, const std::string& file,
 
   solver_settings& s = d.solver;
   read_solver(root, ctx, *d.scn, s);
-  check_detector_budget(root, s);
+  d.counter_bytes = check_detector_budget(root, s);
+  d.budget_used = ctx->budget.used();
+  fit_threads_to_budget(d, "solver threads");
+  d.ray_limits = ctx->ray_limits;
+  check_ray_file_limits(d, run_photon_total(s), "");
   d.variants = read_variants(root);
   // lightguide optimize reads this block (cli/optimize_spec.h); run ignores it, validate checks it.
   root.has("optimize");

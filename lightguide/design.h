@@ -60,8 +60,29 @@ struct design {
   json resolved;  // the spec as used, defaults filled in
   std::vector<variant> variants;  // "base" first, then variants and sweep points
   std::vector<std::string> warnings;  // lightguide/scene_checks.h: runs, but probably wrong
-  std::vector<std::string> inputs;    // files read besides the spec (meshes), as opened
+  std::vector<std::string> inputs;    // files read besides the spec (meshes, photometric and ray files), as opened
+  std::vector<ray_file_limit> ray_limits;  // the ray_file sources' count rules
+  uint64_t counter_bytes = 0;  // detector counters of one worker thread (core/memory_budget.h)
+  uint64_t budget_used = 0;    // the memory budget the spec's files take (tables, rays)
 };
+
+// The photon total the settings fix (forward: photons; sppm, auto: passes x photons per
+// pass); 0 when it is open (a time limit, a target error, a pass size the program picks).
+uint64_t run_photon_total(const solver_settings& s);
+// Throws spec_error naming the ray_file source when a run of `total` photons (0: open-ended)
+// would take a file's rays more than once without "reuse": true. `given` names what set the
+// count when it is not the spec ("--photons 5000", "-n 300"; "" for the spec's solver).
+void check_ray_file_limits(const design& d, uint64_t total, const std::string& given);
+// Worker threads within the memory budget: solver.threads 0 (all cores) becomes at most the
+// count whose detector counters fit; an explicit count that does not fit is a spec_error
+// naming `given` ("solver threads", or the option that set it: "--threads 64").
+void fit_threads_to_budget(design& d, const std::string& given);
+
+// The spec with every file it names made absolute against base_dir (the spec's folder): the
+// "file" of each geometry entry (meshes) and of each source (ies, ray_file). compare and
+// optimize write their runs' specs into run folders; a relative path there would point into
+// the run folder.
+json with_absolute_paths(json spec, const std::string& base_dir);
 
 // Throws spec_error ("FILE: /pointer: message") on any problem, including unreadable files.
 design load_design(const std::string& path);

@@ -13,6 +13,9 @@
 
 namespace lg {
 
+// Features a pattern may hold along the guide (count's limit; a pitch may not make more).
+inline constexpr int max_pattern_count = 100000;
+
 struct pattern_column {
   double z;         // mm from the entrance face
   double diameter;  // mm

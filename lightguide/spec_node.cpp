@@ -29,6 +29,24 @@ std::string show(const json& v) {
 
 }  // namespace
 
+std::string length_problem(double mm) {
+  if (mm >= min_length_mm && mm <= max_length_mm) return "";
+  return "must be " + range_text(min_length_mm, max_length_mm) + " mm (the spec's limits for lengths), got " +
+         format_number(mm);
+}
+
+std::string coordinate_problem(double mm) {
+  if (mm >= -max_length_mm && mm <= max_length_mm) return "";
+  return "must be " + range_text(-max_length_mm, max_length_mm) + " mm (the spec's limits for coordinates), got " +
+         format_number(mm);
+}
+
+std::string flux_problem(double lm) {
+  if (lm >= min_flux_lm && lm <= max_flux_lm) return "";
+  return "must be " + range_text(min_flux_lm, max_flux_lm) + " lm (the spec's limits for flux_lm), got " +
+         format_number(lm);
+}
+
 std::string json_type_name(const json& v) {
   switch (v.type()) {
     case json::value_t::null: return "null";

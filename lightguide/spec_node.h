@@ -14,6 +14,7 @@
 #include <unordered_map>
 
 #include "core/math.h"
+#include "core/memory_budget.h"
 
 namespace lg {
 
@@ -23,6 +24,15 @@ using json = nlohmann::json;
 // far from double's limits (and lux from float's, in the EXR maps) inside these bounds.
 inline constexpr double min_length_mm = 1e-6;  // 1 nm
 inline constexpr double max_length_mm = 1e7;   // 10 km; also bounds every coordinate
+// Flux within 24 orders of magnitude keeps photon weights, lux and their squares finite.
+inline constexpr double min_flux_lm = 1e-12, max_flux_lm = 1e12;
+
+// Numbers read from files (photometric and ray files) held to the spec's own limits: "" when
+// the value is fine, else what is wrong in the words a spec key gets ("must be in [1e-06,
+// 1e+07] mm, got 3.048e+18"), for the caller to put after the file's name and line.
+std::string length_problem(double mm);
+std::string coordinate_problem(double mm);
+std::string flux_problem(double lm);
 
 // An error in a design spec. what() reads "FILE: /json/pointer: message".
 class spec_error : public std::runtime_error {
@@ -33,6 +43,15 @@ class spec_error : public std::runtime_error {
   explicit spec_error(const std::string& full) : std::runtime_error(full) {}
 };
 
+// A ray_file source's rule (lightguide/spec_sources.cpp): rays are taken without replacement,
+// so a run may trace at most `rays` photons unless the source says "reuse": true.
+struct ray_file_limit {
+  std::string pointer;  // the source's "/sources/i/file"
+  std::string file;     // as opened
+  uint64_t rays = 0;
+  bool reuse = false;
+};
+
 struct spec_context {
   std::string file;                                        // as shown in messages
   std::string base_dir;                                    // for relative paths in the spec
@@ -41,6 +60,9 @@ struct spec_context {
   std::unordered_map<std::string, std::set<std::string>> known;  // pointer -> keys asked for
   // Files the spec made us read (meshes), as opened: `run --resume` fingerprints them all.
   mutable std::vector<std::string> inputs;
+  // What the spec makes lightguide build, estimated before it is built (core/memory_budget.h).
+  mutable memory_budget budget;
+  mutable std::vector<ray_file_limit> ray_limits;
 };
 
 // Parses JSON text; syntax errors become spec_errors with line, column and a caret.

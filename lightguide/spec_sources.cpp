@@ -32,6 +32,7 @@
 // Lengths are in [1e-6, 1e7] mm, coordinates within +-1e7 mm (lightguide/spec_node.h); flux
 // within 24 orders of magnitude keeps photon weights, lux and their squares finite.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -47,6 +48,12 @@ namespace lg {
 namespace {
 
 using source_factory = std::function<std::unique_ptr<source>(const spec_node&, double flux)>;
+
+std::string general_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
 
 // Sources whose luminance depends on direction (or is undefined: file distributions) are not
 // seen by eye paths, so the methods that estimate detectors with eye paths would miss their
@@ -101,6 +108,8 @@ emitter_profile read_emitter_profile(const spec_node& n) {
 }
 
 // {"type": "ies", ...}: a photometric file's distribution (core/sources/photometric.cpp).
+// Every number the file brings in is held to the spec's limits: the opening's sizes to the
+// lengths', the flux to flux_lm's, the memory its table takes to the budget.
 std::unique_ptr<source> read_ies_source(const spec_node& n) {
   const std::string file = n.string("file");
   std::filesystem::path path(file);
@@ -110,10 +119,15 @@ std::unique_ptr<source> read_ies_source(const spec_node& n) {
     const std::string text = read_input_file(path.string(), max_spec_bytes, "a photometric file");
     n.context().inputs.push_back(path.string());
     t = read_photometric(text, path.string());
+    n.context().budget.reserve(photometric_distribution::memory_bytes(t),
+                               "its intensity table (" + std::to_string(t.c_deg.size()) + " C-planes x " +
+                                   std::to_string(t.gamma_deg.size()) + " gamma angles, symmetries expanded)");
   } catch (const input_file_error& e) {
     n.fail_key("file", e.what());
   } catch (const photometric_error& e) {
     n.fail_key("file", e.what());
+  } catch (const memory_budget_error& e) {
+    n.fail_key("file", path.string() + ": " + e.what());
   }
   const vec3 position = n.point("position");
   const vec3 axis = n.direction("axis", -vec3::UnitZ());
@@ -121,13 +135,22 @@ std::unique_ptr<source> read_ies_source(const spec_node& n) {
   if (std::abs(up.dot(axis)) > 1.0 - 1e-9) n.fail_key("up", "must not be parallel to axis");
   std::shared_ptr<photometric_distribution> d;
   try {
-    d = std::make_shared<photometric_distribution>(t);
     if (n.has("flux_lm")) {
-      const double flux = n.number_in("flux_lm", std::nullopt, 1e-12, 1e12);
-      d = std::make_shared<photometric_distribution>(t, flux / d->flux_lm());
+      const double flux = n.number_in("flux_lm", std::nullopt, min_flux_lm, max_flux_lm);
+      // The table's own flux first (its distribution freed before the scaled one is built).
+      const double own = photometric_distribution(t).flux_lm();
+      const double scale = flux / own;
+      if (!std::isfinite(scale) || !(scale > 0.0))
+        n.fail_key("file", path.string() + ": the candela values integrate to " + general_text(own) +
+                               " lm, too little to scale to flux_lm " + general_text(flux) +
+                               " (the values or the multiplier are wrong)");
+      d = std::make_shared<photometric_distribution>(t, scale);
     } else {
-      if (!(d->flux_lm() >= 1e-12 && d->flux_lm() <= 1e12))
-        n.fail_key("file", "holds " + std::to_string(d->flux_lm()) + " lm (give flux_lm within [1e-12, 1e12])");
+      d = std::make_shared<photometric_distribution>(t);
+      const std::string bad = flux_problem(d->flux_lm());
+      if (!bad.empty())
+        n.fail_key("file", path.string() + ": the candela values integrate to a flux that " + bad +
+                               ": give flux_lm (or fix the values or the multiplier)");
       n.record("flux_lm", d->flux_lm());
     }
   } catch (const std::invalid_argument& e) {
@@ -157,6 +180,15 @@ std::unique_ptr<source> read_ies_source(const spec_node& n) {
                              ") is neither a rectangle nor a disc: give \"opening\" in the spec");
     if (f.shape == luminous_opening::disc) o = {photometric_opening::disc, f.width_mm, f.width_mm};
     if (f.shape == luminous_opening::rect) o = {photometric_opening::rect, f.width_mm, f.length_mm};
+    // The opening the spec would hold (and the resolved spec records): the lengths' limits.
+    if (o.shape != photometric_opening::point)
+      for (const auto& [what, mm] : {std::make_pair(o.shape == photometric_opening::disc ? "diameter" : "width", o.width_mm),
+                                     std::make_pair("length", o.height_mm)}) {
+        const std::string bad = length_problem(mm);
+        if (!bad.empty())
+          n.fail_key("file", path.string() + ":" + std::to_string(f.line) + ": the luminous opening's " + what + " " +
+                                 bad + "; give \"opening\" in the spec");
+      }
     if (o.shape == photometric_opening::disc)
       n.record("opening", {{"disc", {{"diameter", o.width_mm}}}});
     if (o.shape == photometric_opening::rect)
@@ -166,35 +198,11 @@ std::unique_ptr<source> read_ies_source(const spec_node& n) {
   return make_photometric_source(std::move(d), position, axis, up, o, file);
 }
 
-// The run's photon total as read_solver (lightguide/design.cpp) will resolve it, when the spec
-// fixes it; nullopt for open-ended runs and pass sizes the program picks. Malformed solver
-// entries are left to read_solver's errors.
-std::optional<uint64_t> run_photon_total(const json& root) {
-  const json empty = json::object();
-  const json& s = root.is_object() && root.contains("solver") && root["solver"].is_object() ? root["solver"] : empty;
-  const auto count = [&](const char* key) -> std::optional<uint64_t> {
-    if (s.contains(key) && s[key].is_number_integer() && s[key].get<int64_t>() >= 0) return s[key].get<uint64_t>();
-    return std::nullopt;
-  };
-  const auto positive = [&](const char* key) { return s.contains(key) && s[key].is_number() && s[key].get<double>() > 0.0; };
-  const bool limited = positive("time_limit_s") || positive("target_error");
-  const std::string method = s.contains("method") && s["method"].is_string() ? s["method"].get<std::string>() : "auto";
-  const std::optional<uint64_t> photons = count("photons"), per_pass = count("photons_per_pass");
-  if (method == "forward") {
-    if (photons) return *photons > 0 ? photons : std::nullopt;
-    return limited ? std::nullopt : std::optional<uint64_t>(solver_settings{}.photons);
-  }
-  const uint64_t passes = count("passes").value_or(limited && !photons ? 0 : uint64_t(solver_settings{}.passes));
-  if (per_pass && *per_pass > 0) {
-    if (passes > 0) return passes * *per_pass;
-    if (photons && *photons > 0) return (*photons + *per_pass - 1) / *per_pass * *per_pass;
-    return std::nullopt;
-  }
-  if (photons && *photons > 0 && passes > 0) return (*photons + passes - 1) / passes * passes;
-  return std::nullopt;
-}
-
-// {"type": "ray_file", ...}: measured rays (core/ray_file.h, core/sources/ray_file.cpp).
+// {"type": "ray_file", ...}: measured rays (core/ray_file.h, core/sources/ray_file.cpp). The
+// rays' start points, placed, are held to the spec's coordinate limits and their flux to
+// flux_lm's; the rays' memory is reserved from the budget before they are read. The count
+// rule (no more photons than rays) is checked once the solver is read
+// (check_ray_file_limits, lightguide/design.cpp), and again for any command-line override.
 std::unique_ptr<source> read_ray_file_source(const spec_node& n) {
   const std::string file = n.string("file");
   const std::string format = n.string("format", "auto");
@@ -206,11 +214,16 @@ std::unique_ptr<source> read_ray_file_source(const spec_node& n) {
       n.fail_key("format", "unknown ray file format '" + format + "' (valid: auto, text, tm25, lighttools)");
     const std::string bytes = read_input_file(path.string(), max_ray_file_bytes, "a ray file");
     n.context().inputs.push_back(path.string());
+    const uint64_t capacity = ray_capacity(bytes, path.string(), format);
+    n.context().budget.reserve(ray_set_memory_bytes(capacity),
+                               "its rays (up to " + std::to_string(capacity) + ")");
     *rays = read_ray_file(bytes, path.string(), format);
   } catch (const input_file_error& e) {
     n.fail_key("file", e.what());
   } catch (const ray_file_error& e) {
     n.fail_key("file", e.what());
+  } catch (const memory_budget_error& e) {
+    n.fail_key("file", path.string() + ": " + e.what());
   }
   if (format == "auto") n.record("format", rays->format);
   ray_file_placement pl;
@@ -223,39 +236,49 @@ std::unique_ptr<source> read_ray_file_source(const spec_node& n) {
     if (u != "mm" && u != "m") n.fail_key("units", "must be \"mm\" or \"m\", got '" + u + "'");
     pl.mm_per_unit = u == "m" ? 1000.0 : 1.0;
     if (rays->mm_per_unit > 0.0 && rays->mm_per_unit != pl.mm_per_unit)
-      n.fail_key("units", "the file says its lengths are " + std::to_string(rays->mm_per_unit) + " mm each");
+      n.fail_key("units", "the file says its lengths are " + general_text(rays->mm_per_unit) + " mm each");
   } else if (rays->mm_per_unit > 0.0) {
     pl.mm_per_unit = rays->mm_per_unit;
   } else {
     n.record("units", "mm");
   }
+  // Every start point where the source puts it (the source's own frame): within the spec's
+  // coordinate limits, as a point source's position must be.
+  {
+    const vec3 ez = pl.axis.normalized(), ey = (pl.up - pl.up.dot(ez) * ez).normalized(), ex = ey.cross(ez);
+    for (size_t k = 0; k < rays->rays.size(); ++k) {
+      const ray_record& r = rays->rays[k];
+      const vec3 p = pl.position + pl.mm_per_unit * (double(r.x) * ex + double(r.y) * ey + double(r.z) * ez);
+      for (int i = 0; i < 3; ++i) {
+        const std::string bad = coordinate_problem(p[i]);
+        if (!bad.empty())
+          n.fail_key("file", path.string() + ": " + rays->location(k) + ": the start point's " + "xyz"[i] +
+                                 " (placed by position, axis, up and units) " + bad);
+      }
+    }
+  }
   double flux;
   if (n.has("flux_lm")) {
-    flux = n.number_in("flux_lm", std::nullopt, 1e-12, 1e12);
+    flux = n.number_in("flux_lm", std::nullopt, min_flux_lm, max_flux_lm);
   } else {
     if (!rays->photometric && !(rays->header_flux_lm > 0.0))
       n.fail_key("file", path.string() + " holds radiometric flux (W) only: give flux_lm");
     flux = rays->header_flux_lm > 0.0 ? rays->header_flux_lm : rays->flux_sum();
-    if (!(flux >= 1e-12 && flux <= 1e12))
-      n.fail_key("file", "holds " + std::to_string(flux) + " lm (give flux_lm within [1e-12, 1e12])");
+    const std::string bad = flux_problem(flux);
+    if (!bad.empty())
+      n.fail_key("file", path.string() + ": the rays' flux (" +
+                             (rays->header_flux_lm > 0.0 ? "the header's total" : "their sum") + ") " + bad +
+                             ": give flux_lm");
     n.record("flux_lm", flux);
   }
   if (!(rays->flux_sum() > 0.0)) n.fail_key("file", path.string() + ": every ray has zero flux");
+  if (!std::isfinite(rays->flux_sum()))
+    n.fail_key("file", path.string() + ": the rays' flux adds up beyond double precision");
   require_photon_method(n, "a ray_file source");
-  // Without replacement: a run may not ask for more photons than the file has rays, unless
-  // it says it accepts reuse.
+  // Without replacement: the run may not trace more photons than the file has rays, unless
+  // it says it accepts reuse (checked against the solver, lightguide/design.cpp).
   const bool reuse = n.boolean("reuse", false);
-  const uint64_t count = rays->rays.size();
-  const std::optional<uint64_t> total = run_photon_total(n.context().root);
-  if (!reuse && total && *total > count)
-    n.fail_key("file", path.string() + " holds " + std::to_string(count) + " rays, and the run traces " +
-                           std::to_string(*total) + " photons: rays are taken without replacement, so lower "
-                           "solver photons to at most " + std::to_string(count) + " or set \"reuse\": true");
-  if (!reuse && !total)
-    n.fail_key("file", path.string() + " holds " + std::to_string(count) + " rays, and the run's photon count is "
-                           "not fixed (time_limit_s, target_error or a pass size the program picks): give solver "
-                           "photons (at most " + std::to_string(count) + ") or set \"reuse\": true to reuse "
-                           "the rays once the file is exhausted");
+  n.context().ray_limits.push_back({n.pointer() + "/file", path.string(), uint64_t(rays->rays.size()), reuse});
   const json& root = n.context().root;
   uint64_t seed = solver_settings{}.seed;
   if (root.is_object() && root.contains("solver") && root["solver"].is_object() && root["solver"].contains("seed") &&

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <set>
 
 namespace lg {
@@ -112,7 +113,13 @@ sweep_axis read_sweep(const spec_node& s) {
 
 std::vector<variant> read_variants(const spec_node& root) {
   std::vector<variant> out{{"base", {}}};
-  std::set<std::string> names{"base"};
+  // Folder names, letter case ignored: "a" and "A" would be one folder on a case-insensitive
+  // file system (macOS, Windows), one run's results overwriting the other's.
+  std::map<std::string, std::string> names{{"base", "base"}};
+  const auto folded = [](std::string n) {
+    for (char& c : n) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return n;
+  };
   if (root.has("variants")) {
     const spec_node list = root.child("variants");
     if (!list.is_array()) list.fail("must be an array, got " + json_type_name(list.value()));
@@ -134,7 +141,11 @@ std::vector<variant> read_variants(const spec_node& root) {
       for (char c : v.name)
         if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '_')
           e.fail_key("name", "may hold only letters, digits, '.', '-' and '_' (it names a directory)");
-      if (!names.insert(v.name).second) e.fail_key("name", "'" + v.name + "' is used twice");
+      if (const auto [it, fresh] = names.emplace(folded(v.name), v.name); !fresh)
+        e.fail_key("name", it->second == v.name ? "'" + v.name + "' is used twice"
+                                                : "'" + v.name + "' and '" + it->second +
+                                                      "' differ only in letter case (one folder on "
+                                                      "case-insensitive file systems)");
       const spec_node set = e.child("set");
       set.require_object();
       for (const std::string& ptr : set.member_names()) {
@@ -178,7 +189,9 @@ std::vector<variant> read_variants(const spec_node& root) {
         v.name += value_label(json(last)) + "=" + labels[a][idx[a]];
         v.set.push_back({p, axes[a].values[idx[a]]});
       }
-      if (!names.insert(v.name).second) s.fail("sweep point '" + v.name + "' is named twice");
+      if (const auto [it, fresh] = names.emplace(folded(v.name), v.name); !fresh)
+        s.fail("sweep point '" + v.name + "' is named twice" +
+               (it->second == v.name ? std::string() : " (as '" + it->second + "', letter case ignored)"));
       out.push_back(std::move(v));
     }
   }

@@ -3,7 +3,8 @@
 //   key            type     default   unit / range   meaning
 //   distribution   string   uniform   uniform | linear | exponential | zones | list
 //   count          integer  -         [1, 100000]    uniform (or pitch), linear, exponential, zones
-//   pitch          number   -         mm, > 0        uniform: spacing instead of count, centred
+//   pitch          number   -         mm, > 0        uniform: spacing instead of count, centred;
+//                                                    at most 100000 positions, as count
 //   start, end     number   0, length mm             the zone along the guide holding the pattern
 //   density_ratio  number   4         > 0            linear/exponential: per mm at end / at start
 //   zone_density   array    -         > 0 each       zones: relative density per equal-length
@@ -14,7 +15,9 @@
 // over [start, end].
 #include "lightguide/pattern_positions.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "lightguide/generators.h"
 #include "lightguide/zone_density.h"
@@ -26,7 +29,9 @@ std::vector<double> hole_positions(const std::string& distribution, int count, d
   std::vector<double> z;
   const double span = end - start;
   if (distribution == "uniform" && pitch > 0.0) {
-    const int n = int(std::floor(span / pitch + 1e-9));
+    // At most max_pattern_count (read_pattern_positions refuses more before calling): an int,
+    // and no more positions than a count could ask for.
+    const int n = int(std::min(std::floor(span / pitch + 1e-9), double(max_pattern_count)));
     const double first = start + 0.5 * (span - (n - 1) * pitch);
     for (int k = 0; k < n; ++k) z.push_back(first + k * pitch);
     return z;
@@ -77,7 +82,7 @@ pattern_layout read_pattern_positions(const spec_node& p, double length,
     if (p.has("count")) p.fail_key("count", "give count or pitch, not both");
     pitch = p.number_in("pitch", std::nullopt, 0.0, HUGE_VAL, true);
   } else {
-    count = int(p.integer_in("count", std::nullopt, 1, 100000));
+    count = int(p.integer_in("count", std::nullopt, 1, max_pattern_count));
   }
   if (dist == "linear" || dist == "exponential")
     ratio = p.number_in("density_ratio", 4.0, 0.0, HUGE_VAL, true);
@@ -99,6 +104,17 @@ pattern_layout read_pattern_positions(const spec_node& p, double length,
   out.start = p.number_in("start", 0.0, 0.0, length);
   out.end = p.number_in("end", length, 0.0, length);
   if (!(out.end > out.start)) p.fail_key("end", "must be greater than start");
+  // A pitch holds count's limit too, checked before a single position is made: a tiny pitch
+  // would otherwise build billions of them (and overflow the count).
+  if (pitch > 0.0) {
+    const double n = std::floor((out.end - out.start) / pitch + 1e-9);
+    if (!(n <= double(max_pattern_count))) {
+      char b[200];
+      std::snprintf(b, sizeof b, "makes %.6g %ss between start and end (at most %d, as for count): use a larger pitch",
+                    n, what.c_str(), max_pattern_count);
+      p.fail_key("pitch", b);
+    }
+  }
   const std::vector<double> zs =
       dist == "zones" ? zone_hole_positions(out.zone_density, count, out.start, out.end)
                       : hole_positions(dist, count, pitch, out.start, out.end, ratio);

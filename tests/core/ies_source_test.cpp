@@ -389,7 +389,7 @@ TEST(ies_source, malformed_files_name_file_line_and_field) {
     return s;
   };
   EXPECT_EQ(error_of([&] { read_ies(with_line(7, "0 45 4x5"), "t.ies"); }),
-            "t.ies:7: value: not a number: '4x5'");
+            "t.ies:7: the vertical angles: not a number: '4x5'");
   EXPECT_NE(error_of([&] { read_ies(with_line(7, "0 50 45"), "t.ies"); }).find("t.ies:7: vertical angles (type C) must ascend"),
             std::string::npos);
   EXPECT_NE(error_of([&] { read_ies(with_line(8, "0 60 45"), "t.ies"); }).find("t.ies:8: horizontal angles must ascend"),

@@ -252,10 +252,12 @@ TEST(spec_values, sweep_grid_size_is_checked_before_it_overflows) {
 }
 
 TEST(spec_values, detector_memory_is_capped) {
-  // 4096 x 4096 cells x 16 batches of 8-byte counters: 2 GiB per thread.
+  // 4096 x 4096 cells x 16 batches of 8-byte counters: 2 GiB per thread, 10 GiB with the
+  // merged copies on a single thread: beyond the budget for all threads together.
   EXPECT_ERROR_STARTS(text_error("\"cells\": [4,4]", "\"cells\": [4096,4096]"),
                       "spec.json: /detectors/0/cells: 16777216 detector cells x 16 batches need "
-                      "2048 MiB of counters per thread (at most 512)");
+                      "2 GiB of counters per thread and 10 GiB on one thread with the merged copies, "
+                      "beyond lightguide's memory budget of 4 GiB (all threads together)");
   // With 4 batches it fits.
   EXPECT_EQ(text_error("\"photons\": 1000", "\"photons\": 1000, \"batches\": 4"), "");
   // Big cameras with the small detector: the first camera already exceeds 4096 x 4096 in all.
