@@ -1,6 +1,7 @@
 add_executable(lightguide main.cpp run_command.cpp output_dir.cpp signals.cpp checkpoint_file.cpp compare_command.cpp compare_table.cpp variant_check.cpp mesh_command.cpp private_write.cpp progress_bar.cpp rays_command.cpp
   optimize_command.cpp optimize_spec.cpp pattern_update.cpp child_run.cpp optimize_run.cpp optimize_scalar.cpp
-  optimize_scalar_outputs.cpp optimize_pattern.cpp optimize_maps.cpp optimize_combined.cpp optimize_combined_outputs.cpp)
+  optimize_scalar_outputs.cpp optimize_pattern.cpp optimize_maps.cpp optimize_combined.cpp optimize_combined_outputs.cpp
+  optimize_history.cpp)
 target_include_directories(lightguide PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lightguide PRIVATE lightguide_spec lightguide_analysis CLI11::CLI11 ${NLOPT_LIBRARIES})  # NLopt: optimize, scalar mode
 target_compile_options(lightguide PRIVATE -Wno-array-bounds)

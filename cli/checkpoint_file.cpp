@@ -1,5 +1,6 @@
 #include "cli/checkpoint_file.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +9,7 @@
 #include "analysis/results.h"
 #include "core/checkpoint.h"
 #include "core/input_file.h"
+#include "core/ray_file.h"
 #include "lightguide/design.h"
 
 namespace lg {
@@ -105,9 +107,12 @@ void remove_checkpoint(const std::string& dir) {
   std::filesystem::remove(checkpoint_path(dir), ec);
 }
 
+std::string text_fingerprint(const std::string& bytes) { return hex16(fnv1a(bytes)); }
+
 std::string file_fingerprint(const std::string& path) {
   try {
-    return hex16(fnv1a(read_input_file(path, max_mesh_bytes, "an input file")));
+    // The largest input a spec reads: ray files (2 GiB), meshes (1 GiB), specs.
+    return hex16(fnv1a(read_input_file(path, std::max(max_ray_file_bytes, max_mesh_bytes), "an input file")));
   } catch (const input_file_error& e) {
     throw spec_error(e.what());
   }

@@ -26,5 +26,7 @@ std::string checkpoint_bytes(const checkpoint_file& c);
 checkpoint_file parse_checkpoint(const std::string& bytes, const std::string& path);
 // FNV-1a over the file's bytes, as 16 hex digits: resuming refuses a spec that changed.
 std::string file_fingerprint(const std::string& path);
+// The same over bytes in memory.
+std::string text_fingerprint(const std::string& bytes);
 
 }  // namespace lg

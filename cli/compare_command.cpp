@@ -110,18 +110,12 @@ std::vector<planned_run> plan(const compare_options& o) {
     const design d = load_design(spec);  // checks every variant pointer
     if (d.variants.size() < 2)
       throw spec_error(spec + ": /: has no variants or sweep to compare (or give several specs)");
-    std::vector<json> specs = check_variants(d);  // before any folder is made
-    fs::path base = fs::path(spec).parent_path();
-    base = fs::absolute(base.empty() ? fs::path(".") : base);
+    std::vector<json> specs = check_variants(d, o.photons);  // before any folder is made
+    const fs::path base = fs::path(spec).parent_path();
     for (size_t k = 0; k < d.variants.size(); ++k) {
       const variant& v = d.variants[k];
-      json& j = specs[k];
-      // The variant spec lives in DIR/<name>/: mesh files must not depend on where it is.
-      if (j.contains("geometry") && j["geometry"].is_array())
-        for (auto& g : j["geometry"])
-          if (g.is_object() && g.contains("file") && g["file"].is_string() &&
-              fs::path(g["file"].get<std::string>()).is_relative())
-            g["file"] = (base / g["file"].get<std::string>()).lexically_normal().string();
+      // The variant spec lives in DIR/<name>/: the files it names must not depend on where.
+      json j = with_absolute_paths(std::move(specs[k]), base.empty() ? "." : base.string());
       const fs::path dir = fs::path(o.out) / v.name;
       std::string params;
       for (const auto& [ptr, value] : v.set) params += (params.empty() ? "" : "; ") + ptr + "=" + value.dump();
@@ -131,7 +125,8 @@ std::vector<planned_run> plan(const compare_options& o) {
     }
   } else {
     for (const std::string& spec : o.specs) {
-      load_design(spec);  // every spec error before any run
+      design sd = load_design(spec);  // every spec error before any run
+      if (o.photons) apply_photon_option(sd, *o.photons);
       // The stem names the run's folder in DIR: never ".", "..", hidden, or compare's files.
       // Shell-safe, and unique with letter case ignored (a case-insensitive file system would
       // put "A" and "a" in one folder); a clash gets -2, -3, ... in the order given.
@@ -145,7 +140,7 @@ std::vector<planned_run> plan(const compare_options& o) {
                                   [&](auto& r) { return folded(r.name) == folded(name); });
            ++k)
         name = stem + "-" + std::to_string(k);
-      runs.push_back({name, spec, spec});
+      runs.push_back({name, spec, spec, {}, {}});
     }
   }
   return runs;
@@ -338,6 +333,7 @@ int run_compare(const compare_options& o) {
   write_file_atomic((staged / "report.html").string(),
                     compare_report_html(title, entries, rank, detector_ids));
   out.commit(variant_dirs);
+  for (const std::string& k : out.kept()) std::fprintf(stderr, "compare: %s\n", k.c_str());
 
   if (!o.quiet) {
     const int width = terminal_columns();

@@ -37,6 +37,8 @@
 #include "cli/signals.h"
 #include "cli/variant_check.h"
 #include "core/checkpoint.h"
+#include "core/input_file.h"
+#include "core/text_lines.h"
 #include "lightguide/design.h"
 #include "lightguide_version.h"  // generated at build time (cli/CMakeLists.txt)
 
@@ -108,11 +110,11 @@ int validate_command(const std::string& spec) {
   const lg::design d = lg::load_design(spec);
   lg::check_variants(d);  // every variant as a full spec, as compare does before running
   {  // the optimize block, as `lightguide optimize` reads it (run ignores it)
-    std::ifstream in(spec);
-    const nlohmann::json raw = nlohmann::json::parse(in, nullptr, false);
+    const nlohmann::json raw = lg::parse_spec_text(lg::read_input_file(spec, lg::max_spec_bytes, "a spec file"), spec);
     if (raw.is_object() && raw.contains("optimize")) lg::read_optimize_settings(raw, spec, d);
   }
-  for (const std::string& w : d.warnings) std::fprintf(stderr, "warning: %s: %s\n", spec.c_str(), w.c_str());
+  for (const std::string& w : d.warnings)
+    std::fprintf(stderr, "warning: %s: %s\n", lg::terminal_safe(spec).c_str(), lg::terminal_safe(w).c_str());
   std::printf("%s: valid (%zu materials, %zu objects, %zu triangles, %zu sources, %zu detectors)\n",
               spec.c_str(), d.scn->materials().size(), d.scn->objects().size(),
               d.scn->triangle_count(), d.scn->sources().size(), d.scn->detectors().size());
@@ -157,6 +159,8 @@ int main(int argc, char** argv) {
   lg::add_count(run, "--stop-after", stop_after, 1, 1'000'000,
             "stop as if interrupted once N passes (forward: rounds) are done; for testing");
   resume_opt->excludes(spec_opt)->excludes(photons_opt)->excludes(seed_opt);
+  // Set by optimize for its runs (cli/optimize_run.cpp): what to tell the user on interrupt.
+  run->add_option("--resume-hint", ro.resume_hint, "")->group("");
 
   auto* validate = app.add_subcommand("validate", "check a design spec without running it");
   validate->add_option("spec", spec, "design spec (JSON)")->required();
@@ -216,7 +220,7 @@ int main(int argc, char** argv) {
     std::string where = "lightguide";
     for (const CLI::App* c : commands(app))
       if (c->parsed()) where += " " + c->get_name();
-    std::fprintf(stderr, "error: %s\nsee: %s --help\n", e.what(), where.c_str());
+    std::fprintf(stderr, "error: %s\nsee: %s --help\n", lg::terminal_safe(e.what()).c_str(), where.c_str());
     return lg::exit_spec_error;
   }
   ro.checkpoint_every = checkpoint_every.value_or(0);
@@ -242,13 +246,14 @@ int main(int argc, char** argv) {
     if (optimize.app->parsed()) return optimize.run();
     return validate_command(spec);
   } catch (const lg::checkpoint_error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", lg::terminal_safe(e.what()).c_str());
     return lg::exit_spec_error;
   } catch (const lg::spec_error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    // Messages quote files and specs: no raw control byte reaches the terminal.
+    std::fprintf(stderr, "error: %s\n", lg::terminal_safe(e.what()).c_str());
     return lg::exit_spec_error;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", lg::terminal_safe(e.what()).c_str());
     return 1;
   }
 }

@@ -7,6 +7,7 @@
 
 #include "analysis/html_text.h"
 #include "analysis/svg_chart.h"
+#include "cli/optimize_history.h"
 #include "cli/optimize_maps.h"
 #include "cli/optimize_run.h"
 #include "lightguide/spec_node.h"
@@ -46,28 +47,19 @@ std::string combined_history_csv(const optimize_settings& s, const std::vector<c
 }
 
 std::vector<combined_row> read_combined_history(const std::string& file, const optimize_settings& s) {
-  std::ifstream in(file);
-  if (!in) throw spec_error(file + ": missing; nothing to resume");
-  std::string line;
-  std::getline(in, line);
-  if (line != header(s)) throw spec_error(file + ": its columns are not this optimisation's");
-  const size_t n = s.parameters.size(), z = size_t(s.zones), cols = n + z + 9;
+  const history_rows h(file, header(s));  // every cell checked (cli/optimize_history.h)
+  const size_t n = s.parameters.size(), z = size_t(s.zones);
   std::vector<combined_row> rows;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
-    if (f.size() != cols) throw spec_error(file + ": a row has " + std::to_string(f.size()) + " columns, not " + std::to_string(cols));
-    const auto val = [](const std::string& t) { return t.empty() ? NAN : std::stod(t); };
+  for (size_t k = 0; k < h.size(); ++k) {
     combined_row r;
-    r.run = std::stoi(f[0]);
-    r.photons = std::stoull(f[1]);
-    for (size_t i = 0; i < n; ++i) r.values.push_back(val(f[2 + i]));
-    for (size_t i = 0; i < z; ++i) r.density.push_back(val(f[2 + n + i]));
+    r.run = h.run(k);
+    r.photons = h.count(k, 1);
+    for (size_t i = 0; i < n; ++i) r.values.push_back(h.number(k, 2 + i));
+    for (size_t i = 0; i < z; ++i) r.density.push_back(h.number(k, 2 + n + i));
     const size_t m = 2 + n + z;
-    r.metric = val(f[m]), r.metric_se = val(f[m + 1]), r.eff = val(f[m + 2]), r.eff_se = val(f[m + 3]);
-    r.feasible = f[m + 4] == "true";
-    r.point = std::stoi(f[m + 5]), r.step = std::stoi(f[m + 6]);
+    r.metric = h.number(k, m), r.metric_se = h.number(k, m + 1), r.eff = h.number(k, m + 2), r.eff_se = h.number(k, m + 3);
+    r.feasible = h.flag(k, m + 4);
+    r.point = h.integer(k, m + 5, 0, 1'000'000), r.step = h.integer(k, m + 6, 0, 1'000'000);
     rows.push_back(r);
   }
   return rows;

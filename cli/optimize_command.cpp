@@ -20,6 +20,7 @@
 #include "analysis/results.h"
 #include "analysis/svg_chart.h"
 #include "cli/count_option.h"
+#include "cli/optimize_history.h"
 #include "cli/optimize_maps.h"
 #include "cli/optimize_pattern.h"
 #include "cli/optimize_run.h"
@@ -30,6 +31,7 @@
 #include "cli/pattern_update.h"
 #include "cli/run_command.h"
 #include "cli/signals.h"
+#include "core/input_file.h"
 #include "lightguide/design.h"
 
 namespace lg {
@@ -73,26 +75,29 @@ std::string history_csv(const plan& p, const std::vector<history_row>& rows) {
   return o.str();
 }
 
-std::vector<history_row> read_history(const fs::path& file, int zones) {
-  std::ifstream in(file);
-  if (!in) throw spec_error(file.string() + ": missing; nothing to resume");
+std::string history_header(const plan& p) {
+  const std::string csv = history_csv(p, {});
+  return csv.substr(0, csv.find('\n'));
+}
+
+// Read back for --resume (cli/optimize_history.h: every cell checked, runs numbered in order).
+std::vector<history_row> read_history(const fs::path& file, const plan& p) {
+  const history_rows h(file.string(), history_header(p));
+  const size_t z = size_t(p.s.zones);
   std::vector<history_row> rows;
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
-    if (f.size() < size_t(zones) + 6) throw spec_error(file.string() + ": a row has too few columns");
-    const auto val = [](const std::string& t) { return t.empty() ? NAN : std::stod(t); };
+  for (size_t k = 0; k < h.size(); ++k) {
     history_row r;
-    r.run = std::stoi(f[0]);
-    for (int i = 0; i < zones; ++i) r.density.push_back(val(f[size_t(1 + i)]));
-    r.metric = val(f[size_t(zones) + 1]);
-    r.metric_se = val(f[size_t(zones) + 2]);
-    r.eff = val(f[size_t(zones) + 3]);
-    r.eff_se = val(f[size_t(zones) + 4]);
-    r.feasible = f[size_t(zones) + 5] == "true";
+    r.run = h.run(k);
+    for (size_t i = 0; i < z; ++i) {
+      r.density.push_back(h.number(k, 1 + i));
+      if (!(r.density.back() > 0.0)) throw spec_error(file.string() + ": run " + std::to_string(k) + ": zone_" +
+                                                      std::to_string(i) + " must be a density > 0 (a damaged history)");
+    }
+    r.metric = h.number(k, z + 1);
+    r.metric_se = h.number(k, z + 2);
+    r.eff = h.number(k, z + 3);
+    r.eff_se = h.number(k, z + 4);
+    r.feasible = h.flag(k, z + 5);
     rows.push_back(r);
   }
   return rows;
@@ -157,31 +162,43 @@ int run_optimize(const optimize_options& o) {
   json spec, state = json::object();
   std::string file, base_dir;
   if (resuming) {
-    try {
-      state = read_json_file(fs::path(out) / "optimize.json");
-    } catch (const std::exception& e) {
-      throw spec_error(out + ": not an optimisation to resume (" + e.what() + ")");
-    }
-    spec = state.at("spec");
-    file = state.at("spec_file").get<std::string>();
-    base_dir = state.at("base_dir").get<std::string>();
+    // Checked whole (cli/optimize_history.h): a damaged or edited state is an error naming it.
+    state = read_optimize_state(out);
+    spec = state["spec"];
+    file = state["spec_file"].get<std::string>();
+    base_dir = state["base_dir"].get<std::string>();
   } else {
-    std::ifstream in(o.spec);
-    if (!in) throw spec_error(o.spec + ": cannot read the spec");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    spec = parse_spec_text(ss.str(), o.spec);
+    // Read as every command reads its spec: a regular file up to 64 MiB (no FIFO, device or
+    // folder), malformed JSON shown with its line and column.
+    std::string text;
+    try {
+      text = read_input_file(o.spec, max_spec_bytes, "a spec file");
+    } catch (const input_file_error& e) {
+      throw spec_error(e.what());
+    }
+    spec = parse_spec_text(text, o.spec);
     file = o.spec;
     const fs::path parent = fs::path(o.spec).parent_path();
     base_dir = fs::absolute(parent.empty() ? fs::path(".") : parent).string();
   }
   const json base = base_spec(spec, base_dir);
-  const design d = load_design_from_text(base.dump(), file, base_dir);
+  design d = load_design_from_text(base.dump(), file, base_dir);
   const optimize_settings s = read_optimize_settings(spec, file, d);
   // Photons per run: the command line, else what the resumed optimisation used (0: the spec's).
   const uint64_t photons = o.photons ? *o.photons : state.value("photons", uint64_t(0));
-  json saved = {{"spec", spec}, {"spec_file", file}, {"base_dir", base_dir}};
-  if (photons) saved["photons"] = photons;
+  // The most photons a run will trace (scalar and combined modes double them), held to the
+  // ray files' count rule before the first run.
+  if (photons || (!s.parameters.empty() && s.photon_doublings > 0)) {
+    const uint64_t n0 = first_photons(photons, d.resolved);
+    if (n0 > 0) apply_photon_option(d, s.parameters.empty() ? n0 : n0 << s.photon_doublings);
+  }
+  json saved;
+  if (resuming) {
+    check_optimize_inputs(state, d, out);  // a changed mesh, photometric or ray file mixes runs
+    saved = state;
+  } else {
+    saved = optimize_state(spec, file, base_dir, photons, d);
+  }
   if (!s.pattern) {
     scalar_job job{spec, file, base_dir, base, s, d.resolved, photons, o.threads, o.quiet, o.cancel, out, resuming, saved};
     check_scalar_job(job);  // before the folder: a bad block leaves no outputs
@@ -206,7 +223,7 @@ int run_optimize(const optimize_options& o) {
   std::vector<history_row> rows;
   std::vector<double> density = p.initial;
   if (resuming) {
-    rows = read_history(fs::path(out) / "history.csv", p.s.zones);
+    rows = read_history(fs::path(out) / "history.csv", p);
     if (!rows.empty()) {
       // The next step from the last finished run, as it would have been made.
       const history_row& last = rows.back();
@@ -306,13 +323,15 @@ optimize_subcommand add_optimize_command(CLI::App& parent, std::atomic<bool>* ca
   CLI::App* app = parent.add_subcommand("optimize", "improve a design's hole pattern by its optimize block");
   auto* spec = app->add_option("spec", o->spec, "design spec with an optimize block");
   auto* out = app->add_option("-o,--output", o->out, "results directory (one run_NNN folder per run)")->type_name("DIR");
-  add_count(app, "--photons", o->photons, 1, 1'000'000'000'000, "photons per run (1e6 form too)");
+  auto* photons = add_count(app, "--photons", o->photons, 1, 1'000'000'000'000,
+                            "photons per run (1e6 form too; not with --resume: it goes on with its own)");
   add_count(app, "--threads", o->threads, 0, 1024, "worker threads per run, 0 = all cores");
   app->add_flag("-q,--quiet", o->quiet, "no progress lines");
   app->add_option("--resume", o->resume, "continue the optimisation in DIR from its history")
       ->type_name("DIR")
       ->excludes(spec)
-      ->excludes(out);
+      ->excludes(out)
+      ->excludes(photons);
   return {app, [o] { return run_optimize(*o); }};
 }
 

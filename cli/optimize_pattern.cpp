@@ -1,9 +1,12 @@
 #include "cli/optimize_pattern.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+
+#include "core/text_lines.h"
 
 namespace lg {
 
@@ -55,17 +58,26 @@ std::pair<double, double> judged_region(const design& d, const optimize_settings
 }  // namespace
 
 std::vector<profile_point> read_profile(const fs::path& run_dir, const std::string& id, const profile_axis& a) {
-  std::ifstream in(run_dir / (id + "_profile.csv"));
-  if (!in) throw std::runtime_error((run_dir / (id + "_profile.csv")).string() + ": missing");
+  const fs::path file = run_dir / (id + "_profile.csv");
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": missing");
   std::vector<profile_point> p;
   std::string line;
   std::getline(in, line);  // header
-  while (std::getline(in, line)) {
+  for (int line_no = 2; std::getline(in, line); ++line_no) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
     if (f.size() < 4 || f[0] != a.axis) continue;
-    const auto val = [](const std::string& t) { return t == "undefined" ? NAN : std::stod(t); };
+    const auto val = [&](const std::string& t) {
+      if (t == "undefined") return double(NAN);
+      double v = 0.0;
+      const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+      if (r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v))
+        throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": '" + printable_excerpt(t) +
+                                 "' is not a number (a damaged profile)");
+      return v;
+    };
     p.push_back({a.z0 + a.scale * val(f[1]), val(f[2]), val(f[3])});
   }
   std::sort(p.begin(), p.end(), [](const auto& x, const auto& y) { return x.z < y.z; });
@@ -75,17 +87,12 @@ std::vector<profile_point> read_profile(const fs::path& run_dir, const std::stri
 
 
 
-// The spec without the optimize block, mesh paths made absolute (the runs' specs live in
-// run folders).
+// The spec without the optimize block, every file it names made absolute (the runs' specs
+// live in run folders).
 json base_spec(const json& spec, const std::string& base_dir) {
   json base = spec;
   if (base.is_object()) base.erase("optimize");
-  if (base.contains("geometry") && base["geometry"].is_array())
-    for (auto& g : base["geometry"])
-      if (g.is_object() && g.contains("file") && g["file"].is_string() &&
-          fs::path(g["file"].get<std::string>()).is_relative())
-        g["file"] = (fs::absolute(base_dir) / g["file"].get<std::string>()).lexically_normal().string();
-  return base;
+  return with_absolute_paths(std::move(base), base_dir);
 }
 
 plan make_plan(const json& spec, const std::string& file, const std::string& base_dir, const json& base,

@@ -27,7 +27,7 @@ struct profile_axis {
 struct plan {
   nlohmann::json spec;  // the whole spec, optimize block included
   std::string file, base_dir;
-  nlohmann::json base;  // without the optimize block, mesh paths absolute
+  nlohmann::json base;  // without the optimize block, file paths absolute
   optimize_settings s;
   profile_axis axis;
   std::pair<double, double> region;
@@ -35,8 +35,8 @@ struct plan {
   std::vector<double> initial;
 };
 
-// The spec without the optimize block, mesh paths made absolute (the runs' specs live in run
-// folders).
+// The spec without the optimize block, every file it names (meshes, ies and ray files) made
+// absolute (the runs' specs live in run folders).
 nlohmann::json base_spec(const nlohmann::json& spec, const std::string& base_dir);
 
 // d: the base loaded. Throws spec_error when the detector does not run along the guide.

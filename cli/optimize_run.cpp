@@ -9,6 +9,7 @@
 
 #include "cli/child_run.h"
 #include "analysis/results.h"
+#include "core/input_file.h"
 
 namespace lg {
 
@@ -36,9 +37,23 @@ uint64_t first_photons(uint64_t given, const nlohmann::json& resolved) {
 }
 
 nlohmann::json read_json_file(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw std::runtime_error(p.string() + ": missing");
-  return nlohmann::json::parse(in);
+  std::string text;
+  try {
+    text = read_input_file(p.string(), max_spec_bytes, "a results file");
+  } catch (const input_file_error& e) {
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(p, ec))) throw std::runtime_error(p.string() + ": missing");
+    throw std::runtime_error(e.what());
+  }
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // "[json.exception.parse_error.101] parse error at line 3, column 1: ..." without the tag.
+    std::string what = e.what();
+    const size_t at = what.find("] ");
+    throw std::runtime_error(p.string() + ": not valid JSON (" + (at == std::string::npos ? what : what.substr(at + 2)) +
+                             "): damaged");
+  }
 }
 
 std::string run_into_folder(const fs::path& rd, const nlohmann::json& spec, uint64_t photons,
@@ -48,7 +63,9 @@ std::string run_into_folder(const fs::path& rd, const nlohmann::json& spec, uint
   if (ec) throw std::runtime_error(rd.string() + ": cannot create: " + ec.message());
   fs::remove(rd / "summary.json", ec);  // a leftover of an interrupted optimisation
   write_file_atomic((rd / "spec.json").string(), spec.dump(2) + "\n");
-  std::vector<std::string> args = {"run", (rd / "spec.json").string(), "-o", rd.string(), "--quiet"};
+  // An interrupted run's folder is removed (below): the way on is optimize's own --resume.
+  std::vector<std::string> args = {"run", (rd / "spec.json").string(), "-o", rd.string(), "--quiet",
+                                   "--resume-hint", "lightguide optimize --resume " + rd.parent_path().string()};
   if (photons) args.insert(args.end(), {"--photons", std::to_string(photons)});
   if (threads) args.insert(args.end(), {"--threads", std::to_string(*threads)});
   const child_end end = run_lightguide_child(args, cancel);

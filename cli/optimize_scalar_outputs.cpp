@@ -8,6 +8,7 @@
 
 #include "analysis/html_text.h"
 #include "analysis/svg_chart.h"
+#include "cli/optimize_history.h"
 #include "cli/optimize_maps.h"
 #include "cli/optimize_run.h"
 #include "lightguide/spec_node.h"
@@ -29,15 +30,6 @@ std::string header(const optimize_settings& s) {
   return h + ",metric,metric_stderr,efficiency,efficiency_stderr,feasible";
 }
 
-// Splits a data row (numbers and words only: no quoting there).
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream ss(line);
-  for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
-  if (!line.empty() && line.back() == ',') f.push_back("");
-  return f;
-}
-
 }  // namespace
 
 std::string scalar_history_csv(const optimize_settings& s, const std::vector<scalar_row>& rows) {
@@ -53,26 +45,19 @@ std::string scalar_history_csv(const optimize_settings& s, const std::vector<sca
 }
 
 std::vector<scalar_row> read_scalar_history(const std::string& file, const optimize_settings& s) {
-  std::ifstream in(file);
-  if (!in) throw spec_error(file + ": missing; nothing to resume");
-  std::string line;
-  std::getline(in, line);
-  if (line != header(s)) throw spec_error(file + ": its columns are not this optimisation's parameters");
+  const history_rows h(file, header(s));  // every cell checked (cli/optimize_history.h)
   const size_t n = s.parameters.size();
   std::vector<scalar_row> rows;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> f = split(line);
-    if (f.size() != n + 7) throw spec_error(file + ": a row has " + std::to_string(f.size()) + " columns, not " + std::to_string(n + 7));
-    const auto val = [](const std::string& t) { return t.empty() ? NAN : std::stod(t); };
+  for (size_t k = 0; k < h.size(); ++k) {
     scalar_row r;
-    r.run = std::stoi(f[0]);
-    r.photons = std::stoull(f[1]);
-    for (size_t i = 0; i < n; ++i) r.values.push_back(val(f[2 + i]));
-    r.metric = val(f[n + 2]);
-    r.metric_se = val(f[n + 3]);
-    r.eff = val(f[n + 4]);
-    r.eff_se = val(f[n + 5]);
-    r.feasible = f[n + 6] == "true";
+    r.run = h.run(k);
+    r.photons = h.count(k, 1);
+    for (size_t i = 0; i < n; ++i) r.values.push_back(h.number(k, 2 + i));
+    r.metric = h.number(k, n + 2);
+    r.metric_se = h.number(k, n + 3);
+    r.eff = h.number(k, n + 4);
+    r.eff_se = h.number(k, n + 5);
+    r.feasible = h.flag(k, n + 6);
     rows.push_back(r);
   }
   return rows;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -108,6 +109,40 @@ void write_manifest(const fs::path& dir, const std::set<std::string>& names) {
 
 // A summary.json of lightguide's: a JSON object with a ledger and a solver entry (someone
 // else's file of that name does not make a folder ours to replace).
+bool lightguide_summary(const fs::path& p);
+
+}  // namespace
+
+void output_dir::remove_lightguide_files(const fs::path& folder) {
+  // What the run there wrote (its manifest, or for an older folder the files its summary.json
+  // names), lightguide's own bookkeeping, and the variant spec compare put there.
+  std::error_code ec;
+  std::set<std::string> names = read_manifest(folder);
+  names.insert({manifest_name, lock_name, "checkpoint.lgck", "spec.json"});
+  for (const auto& e : fs::directory_iterator(folder, ec))
+    if (e.path().filename().string().rfind(staging_prefix, 0) == 0) names.insert(e.path().filename().string());
+  for (const std::string& n : names) {
+    const fs::path q = folder / n;
+    const fs::file_status st = fs::symlink_status(q, ec);
+    if (fs::is_directory(st) && n.rfind(staging_prefix, 0) == 0) fs::remove_all(q, ec);
+    else if (fs::is_regular_file(st) || fs::is_symlink(st)) fs::remove(q, ec);
+  }
+  // Empty now: gone. Anything left is not lightguide's: the folder stays with it.
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(folder, ec)) left.push_back(e.path().filename().string());
+  if (left.empty()) {
+    fs::remove(folder, ec);
+    return;
+  }
+  std::sort(left.begin(), left.end());
+  std::string list;
+  for (size_t i = 0; i < left.size() && i < 5; ++i) list += (i ? ", " : "") + left[i];
+  if (left.size() > 5) list += ", ...";
+  kept_.push_back(folder.string() + ": kept, it holds files lightguide did not write (" + list + ")");
+}
+
+namespace {
+
 bool lightguide_summary(const fs::path& p) {
   std::error_code ec;
   if (!fs::is_regular_file(fs::symlink_status(p, ec)) || fs::file_size(p, ec) > (64u << 20)) return false;
@@ -149,6 +184,28 @@ output_dir output_dir::open(const std::string& dir, const std::string& holder,
   } else if (!looks_like_output(dir, keep)) {
     fail(dir, "is not empty and does not look like lightguide output (no summary.json); "
               "choose an empty or new folder, so that no file of yours is replaced");
+  }
+
+  // A folder inside one that another lightguide holds (optimize's run_NNN, compare's variant
+  // folders) belongs to that process: only the runs it starts itself may write there.
+  {
+    const fs::path parent = fs::absolute(dir).lexically_normal().parent_path();
+    const int fd = ::open((parent / lock_name).c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
+    if (fd >= 0) {
+      std::string who;
+      if (::flock(fd, LOCK_SH | LOCK_NB) != 0) {
+        char buf[512] = {};
+        const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+        who = n > 0 ? std::string(buf, size_t(n)) : "another process";
+        while (!who.empty() && (who.back() == '\n' || who.back() == '\r')) who.pop_back();
+      }
+      ::close(fd);  // releases a shared lock taken to look
+      long pid = -1;
+      if (!who.empty() && std::sscanf(who.c_str(), "pid %ld", &pid) == 1 && pid == long(::getppid())) who.clear();
+      if (!who.empty())
+        fail(dir, "lies in " + parent.string() + ", which another lightguide is using (" + who +
+                      "); its folders are that process's: wait for it or choose another folder");
+    }
   }
 
   output_dir o;
@@ -229,7 +286,7 @@ void output_dir::commit(const std::vector<std::string>& in_place) {
       const fs::path p = dir / n;
       const fs::file_status s = fs::symlink_status(p, ec);
       if (fs::is_directory(s)) {
-        if (looks_like_output(p.string(), "spec.json")) fs::remove_all(p, ec);
+        if (looks_like_output(p.string(), "spec.json")) remove_lightguide_files(p);
       } else if (fs::exists(s)) {
         fs::remove(p, ec);
       }

@@ -12,9 +12,15 @@
 //           first and the new one comes last, so at no moment does a summary.json sit beside
 //           files of another run. Files the previous run wrote (DIR/.lightguide-files) that
 //           this one did not are removed (a folder from before manifests: the files its
-//           summary.json or comparison.csv names); other files (the user's own) stay.
+//           summary.json or comparison.csv names); other files (the user's own) stay. A
+//           previous variant folder (compare) loses only what lightguide wrote in it (its
+//           run's manifest, the variant spec, lightguide's bookkeeping) and goes when that
+//           leaves it empty; with files of the user's it stays (kept()).
+//           open() also refuses a folder inside one another lightguide holds (optimize's
+//           run_NNN, compare's variants), unless that process is this one's parent.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -45,9 +51,16 @@ class output_dir {
   // True once a commit has begun replacing files (the old summary.json is gone): a failure
   // after that leaves part of the new run and no summary.json, not the previous results.
   bool swap_started() const { return swap_started_; }
+  // Folders of the previous results that commit() did not remove because they hold files
+  // lightguide did not write (one message each: the folder and those files).
+  const std::vector<std::string>& kept() const { return kept_; }
 
  private:
   output_dir() = default;
+  // A previous run's folder (compare's variant): removes what lightguide wrote there, then
+  // the folder if nothing else is left; otherwise it stays, noted in kept_.
+  void remove_lightguide_files(const std::filesystem::path& folder);
+  std::vector<std::string> kept_;
   std::string dir_, staging_;
   int lock_fd_ = -1;
   bool swap_started_ = false;

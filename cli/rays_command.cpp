@@ -42,6 +42,8 @@ int run_rays(const rays_options& o) {
 
   trace_settings ts;
   ts.photons = o.photons.value_or(200);
+  // The first photons of a forward run: a ray file's rays are taken once each, as in run.
+  check_ray_file_limits(d, ts.photons, "-n " + std::to_string(ts.photons));
   ts.seed = o.seed.value_or(d.solver.seed);
   ts.max_bounces = d.solver.max_bounces;
   ts.batches = d.solver.batches;

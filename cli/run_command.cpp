@@ -17,6 +17,7 @@
 #include "cli/progress_bar.h"
 #include "core/checkpoint.h"
 #include "core/integrator.h"
+#include "core/text_lines.h"
 #include "lightguide/design.h"
 
 namespace lg {
@@ -184,23 +185,36 @@ checkpoint_file prepare_resume(run_options& o, std::string& spec_as_given) {
   return c;
 }
 
+}  // namespace
+
 // --photons: the forward tracer traces that many; the pass-based methods spread them over
-// their passes (open-ended runs: over passes of the size the spec or the program chose).
+// their passes (open-ended runs: over passes of the size the spec or the program chose). The
+// total is held to the ray files' count rule like the spec's own.
 void apply_photon_option(design& d, uint64_t n) {
   solver_settings& s = d.solver;
   if (n < uint64_t(s.batches)) throw spec_error(d.file + ": --photons must be at least the batch count");
+  if (s.method == solver_method::path) throw spec_error(d.file + ": --photons needs a photon method (this spec uses path)");
   if (s.method == solver_method::forward) {
     s.photons = n;
-    return;
-  }
-  if (s.method == solver_method::path) throw spec_error(d.file + ": --photons needs a photon method (this spec uses path)");
-  if (s.passes > 0) {
+  } else if (s.passes > 0) {
     s.photons_per_pass = std::max<uint64_t>(1, (n + uint64_t(s.passes) - 1) / uint64_t(s.passes));
+    s.photons = s.photons_per_pass * uint64_t(s.passes);
   } else {
+    // Open-ended passes. auto adapting its pass size (0) takes the size the spec reader gives
+    // a photon budget (lightguide/design.cpp), instead of dividing by 0.
+    if (s.photons_per_pass == 0) {
+      size_t eye_points = 0;
+      for (const auto& c : d.scn->cameras()) eye_points += size_t(c.pixel_count());
+      for (const auto& det : d.scn->detectors()) eye_points += size_t(det.cell_count());
+      s.photons_per_pass = std::max<uint64_t>(1, s.pass_photons(eye_points));
+    }
     s.passes = int(std::min<uint64_t>(1'000'000, (n + s.photons_per_pass - 1) / s.photons_per_pass));
+    s.photons = s.photons_per_pass * uint64_t(s.passes);
   }
-  s.photons = s.photons_per_pass * uint64_t(s.passes);
+  check_ray_file_limits(d, run_photon_total(s), "--photons " + std::to_string(n));
 }
+
+namespace {
 
 // The line a run starts with: what is traced, how much, and on how many threads.
 void print_run_line(const std::string& what, const design& d, int threads) {
@@ -271,7 +285,10 @@ int run_command(run_options o) {
   design d = load_design(o.spec);  // spec errors surface before anything is written
   if (o.photons) apply_photon_option(d, *o.photons);
   if (o.seed) d.solver.seed = *o.seed;
-  if (o.threads) d.solver.threads = *o.threads;
+  if (o.threads) {
+    d.solver.threads = *o.threads;
+    fit_threads_to_budget(d, "--threads " + std::to_string(*o.threads));
+  }
   const std::string spec_path = std::filesystem::absolute(o.spec).lexically_normal().string();
   const json meta = checkpoint_meta(o, d, spec_path, spec_as_given);
   if (resuming) {
@@ -334,7 +351,8 @@ int run_command(run_options o) {
   rec.confidence = d.solver.confidence;
   rec.method = method_name(d.solver.method);
   rec.warnings = d.warnings;
-  for (const std::string& w : d.warnings) std::fprintf(stderr, "warning: %s: %s\n", o.spec.c_str(), w.c_str());
+  for (const std::string& w : d.warnings)
+    std::fprintf(stderr, "warning: %s: %s\n", terminal_safe(o.spec).c_str(), terminal_safe(w).c_str());
 
   run_control control;
   control.cancel = o.cancel;
@@ -400,11 +418,24 @@ int run_command(run_options o) {
                  out.swap_started() ? "the folder holds part of them and no summary.json"
                                     : "the folder keeps the previous ones",
                  write_error.c_str());
-    if (saved) std::fprintf(stderr, "the solver state is saved: lightguide run --resume %s\n", o.out.c_str());
+    if (saved)
+      std::fprintf(stderr, "the solver state is saved: %s\n",
+                   o.resume_hint.empty() ? ("lightguide run --resume " + o.out).c_str() : o.resume_hint.c_str());
     return 1;
   }
   if (rec.out.complete) remove_checkpoint(o.out);
+  // A signal that came once the solver had finished (while the results were written) stopped
+  // nothing: the results are complete, as summary.json says, and there is nothing to resume.
+  if (o.cancel && o.cancel->load() && rec.out.complete) {
+    std::fprintf(stderr, "interrupted after the run had finished: wrote the complete results to %s\n",
+                 o.out.c_str());
+    return 0;
+  }
   if (o.cancel && o.cancel->load()) {
+    if (!o.resume_hint.empty()) {
+      std::fprintf(stderr, "interrupted; continue with: %s\n", o.resume_hint.c_str());
+      return exit_interrupted;
+    }
     std::fprintf(stderr, "interrupted: wrote what was computed (\"complete\": false) to %s\n",
                  o.out.c_str());
     if (saved || (!rec.out.complete && std::filesystem::exists(checkpoint_path(o.out))))

@@ -18,6 +18,9 @@ struct run_options {
   int checkpoint_every = 0;  // passes (forward tracer: rounds of photons), 0 = only on interrupt
   std::string resume;        // a results directory with a checkpoint to continue
   int stop_after = 0;        // testing: behave as if interrupted once this many passes are done
+  // The command that continues this run when it is interrupted, when not `run --resume DIR`
+  // (optimize's runs: their folder goes, optimize --resume goes on).
+  std::string resume_hint;
   std::atomic<bool>* cancel = nullptr;  // set by SIGINT/SIGTERM
 };
 
@@ -25,6 +28,11 @@ inline constexpr int exit_spec_error = 2;
 inline constexpr int exit_interrupted = 130;
 
 int run_command(run_options o);
+
+struct design;
+// --photons N applied to a loaded design as `run` does (forward: N photons; sppm, auto: spread
+// over the passes), then held to its ray files' count rule; throws spec_error.
+void apply_photon_option(design& d, uint64_t n);
 
 // A count given on the command line, read as the spec reads numbers: 1000000, 1e6 and 2.5e5
 // are the same kind of value; it must be a whole number in [lo, hi]. Throws

@@ -2,11 +2,12 @@
 
 #include <filesystem>
 
+#include "cli/run_command.h"
 #include "core/input_file.h"
 
 namespace lg {
 
-std::vector<json> check_variants(const design& d) {
+std::vector<json> check_variants(const design& d, std::optional<uint64_t> photons) {
   std::string text;
   try {
     text = read_input_file(d.file, max_spec_bytes, "a spec file");
@@ -21,9 +22,10 @@ std::vector<json> check_variants(const design& d) {
   std::vector<std::string> errors;
   for (const variant& v : d.variants) {
     specs.push_back(apply_variant(raw, v));
-    if (v.set.empty()) continue;  // the base: d itself
+    if (v.set.empty() && !photons) continue;  // the base: d itself
     try {
-      load_design_from_text(specs.back().dump(), d.file, base_dir);
+      design vd = load_design_from_text(specs.back().dump(), d.file, base_dir);
+      if (photons) apply_photon_option(vd, *photons);
     } catch (const spec_error& e) {
       std::string values;
       for (const auto& [ptr, value] : v.set) values += (values.empty() ? "" : "; ") + ptr + "=" + value.dump();

@@ -22,3 +22,4 @@ target_sources(cli_tests PRIVATE optimize_test.cpp ${PROJECT_SOURCE_DIR}/cli/pat
 target_sources(cli_tests PRIVATE angular_cli_test.cpp)
 target_sources(cli_tests PRIVATE optimize_scalar_test.cpp)
 target_sources(cli_tests PRIVATE optimize_combined_test.cpp)
+target_sources(cli_tests PRIVATE faults_round2_test.cpp)

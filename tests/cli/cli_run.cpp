@@ -22,12 +22,19 @@ command_result run_command(const std::string& cmd) {
 }
 }  // namespace
 
+// LIGHTGUIDE_TEST_EXE runs the tests against another build (e.g. an older one, to see a new
+// test fail before its fix).
+std::string exe() {
+  const char* e = std::getenv("LIGHTGUIDE_TEST_EXE");
+  return e && *e ? e : LIGHTGUIDE_EXE;
+}
+
 command_result run_lightguide(const std::string& args) {
-  return run_command(std::string(LIGHTGUIDE_EXE) + " " + args + " 2>&1");
+  return run_command(exe() + " " + args + " 2>&1");
 }
 
 command_result run_shell(const std::string& script) {
-  return run_command("LG=" + std::string(LIGHTGUIDE_EXE) + " bash -c '" + script + "' 2>&1");
+  return run_command("LG=" + exe() + " bash -c '" + script + "' 2>&1");
 }
 
 std::string read_text(const std::filesystem::path& p) {

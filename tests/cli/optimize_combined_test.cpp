@@ -112,13 +112,14 @@ TEST(optimize_combined, resume_reproduces_the_history_byte_for_byte) {
   const fs::path d = fresh_dir("optimize_combined", "resume");
   const fs::path spec = write_spec(d, "spec.json", combined_bar(7));
   ASSERT_EQ(run_lightguide("optimize " + sh(spec) + " -o " + sh(d / "full") + opts).code, 0);
-  write_spec(d, "spec.json", combined_bar(4));  // stops inside point 1
-  ASSERT_EQ(run_lightguide("optimize " + sh(spec) + " -o " + sh(d / "part") + opts).code, 0);
-  EXPECT_EQ(csv_lines(d / "part" / "history.csv").size(), 5u);
-  json state = json::parse(read_text(d / "part" / "optimize.json"));
-  state["spec"]["optimize"]["max_runs"] = 7;
-  std::ofstream(d / "part" / "optimize.json") << state.dump();
-  const auto r = run_lightguide("optimize --resume " + sh(d / "part") + opts);
+  // Interrupted inside point 1 (optimize.json is checksummed: no editing it to extend a run).
+  const fs::path out = d / "part";
+  const auto cut = test::run_shell("$LG optimize " + sh(spec) + " -o " + sh(out) + opts + " & pid=$!\n" +
+                                   "while [ ! -d " + sh(out / "run_004") + " ]; do sleep 0.005; done\n" +
+                                   "kill -INT $pid; wait $pid; echo rc=$?");
+  ASSERT_NE(cut.out.find("rc=130"), std::string::npos) << cut.out;
+  EXPECT_LT(csv_lines(out / "history.csv").size(), csv_lines(d / "full" / "history.csv").size());
+  const auto r = run_lightguide("optimize --resume " + sh(out) + " --threads 2 --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(read_text(d / "part" / "history.csv"), read_text(d / "full" / "history.csv"));
 }

@@ -171,7 +171,8 @@ TEST(optimize_scalar, an_interrupted_optimisation_resumes_to_the_same_history) {
   EXPECT_GE(part.size(), 2u);
   EXPECT_LT(part.size(), csv_lines(d / "full" / "history.csv").size());
   const auto stamp = fs::last_write_time(out / "run_000" / "summary.json");
-  const auto again = run_lightguide("optimize --resume " + sh(out) + opts);
+  // Without --photons: the resumed optimisation goes on with its own (refused otherwise).
+  const auto again = run_lightguide("optimize --resume " + sh(out) + " --threads 2 --quiet");
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_EQ(fs::last_write_time(out / "run_000" / "summary.json"), stamp);  // replayed, not run again
   // The replayed runs steer NLopt exactly as the first time: the same points and results.

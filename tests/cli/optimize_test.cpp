@@ -183,15 +183,15 @@ TEST(optimize_command, resume_continues_as_an_uninterrupted_optimisation_would) 
   const fs::path spec = write_spec(d, j);
   const std::string opts = " --photons 20000 --threads 2 --quiet";
   ASSERT_EQ(run_lightguide("optimize " + sh(spec) + " -o " + sh(d / "full") + opts).code, 0);
-  // Two runs, then the saved state asks for four and --resume adds the other two.
-  j["optimize"]["max_runs"] = 2;
-  write_spec(d, j);
-  ASSERT_EQ(run_lightguide("optimize " + sh(spec) + " -o " + sh(d / "part") + opts).code, 0);
-  EXPECT_EQ(csv_lines(d / "part" / "history.csv").size(), 3u);
-  json state = json::parse(read_text(d / "part" / "optimize.json"));
-  state["spec"]["optimize"]["max_runs"] = 4;
-  std::ofstream(d / "part" / "optimize.json") << state.dump();
-  const auto r = run_lightguide("optimize --resume " + sh(d / "part") + opts);
+  // Interrupted once two runs are done, then --resume adds the others (without --photons:
+  // it goes on with the photons it started with).
+  const fs::path part = d / "part";
+  const auto cut = test::run_shell("$LG optimize " + sh(spec) + " -o " + sh(part) + opts + " & pid=$!\n" +
+                                   "while [ ! -d " + sh(part / "run_002") + " ]; do sleep 0.005; done\n" +
+                                   "kill -INT $pid; wait $pid; echo rc=$?");
+  ASSERT_NE(cut.out.find("rc=130"), std::string::npos) << cut.out;
+  EXPECT_LT(csv_lines(part / "history.csv").size(), 5u);
+  const auto r = run_lightguide("optimize --resume " + sh(part) + " --threads 2 --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   // Common random numbers: the same seed every run, so the histories agree exactly.
   EXPECT_EQ(read_text(d / "part" / "history.csv"), read_text(d / "full" / "history.csv"));
