@@ -1,6 +1,8 @@
 add_library(lightguide_core
+  coincident_mask.cpp
   detector.cpp
   exr_image.cpp
+  face_attachments.cpp
   input_file.cpp
   memory_budget.cpp
   fresnel.cpp
@@ -19,6 +21,7 @@ add_library(lightguide_core
   kernel_estimate.cpp
   path_sampler.cpp
   primary_guide.cpp
+  receiver_layout.cpp
   replicate_stats.cpp
   solver_settings.cpp
   surface_regions.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/receiver_layout.h"
 #include "core/shapes.h"
 
 namespace lg {
@@ -13,11 +14,19 @@ int irradiance_detector::facets() const {
   return ny * std::max(1, (128 + ny - 1) / ny);
 }
 
-double irradiance_detector::cell_area_mm2() const {
+double irradiance_detector::cell_area_mm2(int cell) const {
+  if (receiver) return face_area_mm2[size_t(cell)];
   if (shape == detector_shape::plane) return (width / nx) * (height / ny);
   const int f = facets();
   const double facet_width = 2.0 * radius * std::sin(pi / f);
   return (width / nx) * facet_width * (f / ny);
+}
+
+double irradiance_detector::area_mm2() const {
+  if (!receiver) return cell_area_mm2(0) * cell_count();
+  double a = 0.0;
+  for (double x : face_area_mm2) a += x;
+  return a;
 }
 
 double irradiance_detector::angular_solid_angle_sr(int i) const {
@@ -52,6 +61,15 @@ vec3 irradiance_detector::front_normal(double, double y) const {
 }
 
 triangle_mesh irradiance_detector::mesh() const {
+  if (receiver) {  // the parts of its faces it counts at
+    triangle_mesh m;
+    if (pieces)
+      for (const receiver_pieces::piece& p : pieces->pieces) {
+        const size_t a = m.add_vertex(p.a), b = m.add_vertex(p.b), c = m.add_vertex(p.c);
+        m.add_triangle(a, b, c);
+      }
+    return m;
+  }
   if (shape == detector_shape::plane) return make_rectangle(center, normal, up, width, height);
   triangle_mesh m;
   const int f = facets();
@@ -71,8 +89,22 @@ triangle_mesh irradiance_detector::mesh() const {
   return m;
 }
 
+const char* receiver_measure_name(const irradiance_detector& d) {
+  return d.measure == attach_kind::incident ? "incident" : d.measure == attach_kind::exiting ? "exiting" : "absorbed";
+}
+
+std::string receiver_side_name(const irradiance_detector& d) {
+  if (d.side == 0) return "both";
+  return d.solid_faces ? (d.side > 0 ? "outside" : "inside") : (d.side > 0 ? "front" : "back");
+}
+
 std::string irradiance_detector::to_string() const {
   char b[256];
+  if (receiver) {
+    std::snprintf(b, sizeof b, "surface_receiver[%s, %s, side %s, %zu roles, %d x %d cells]", id.c_str(),
+                  receiver_measure_name(*this), receiver_side_name(*this).c_str(), faces.size(), nx, ny);
+    return b;
+  }
   if (shape == detector_shape::cylinder)
     std::snprintf(b, sizeof b, "cylinder_surface[%s, r %g x %g mm, %d x %d cells, %s]",
                   id.c_str(), radius, width, nx, ny, absorbing ? "absorbing" : "virtual");
@@ -93,6 +125,7 @@ detector_locator::detector_locator(const irradiance_detector& d)
       inv_cell_w(d.nx / d.width),
       inv_cell_h(d.ny / d.height),
       cells_per_radian(d.ny / (2.0 * pi)),
+      radius(d.radius),
       nx(d.nx),
       ny(d.ny),
       cylinder(d.shape == detector_shape::cylinder),
@@ -119,6 +152,24 @@ int detector_locator::angular_cell(const vec3& p, const vec3& d) const {
   const int it = std::clamp(int(theta * theta_bins_per_rad), 0, n_theta - 1);
   const int ip = std::clamp(int(phi * phi_bins_per_rad), 0, n_phi - 1);
   return it * n_phi + ip;
+}
+
+Eigen::Vector2d detector_locator::local(const vec3& p) const {
+  const vec3 q = p - center;
+  if (cylinder) return {q.dot(axis), radius * std::atan2(q.dot(side), q.dot(up))};
+  return {q.dot(right), q.dot(up)};
+}
+
+bool detector_locator::covers(const vec3& p) const {
+  const vec3 q = p - center;
+  if (cylinder) return std::abs(q.dot(axis)) <= half_w;
+  return std::abs(q.dot(right)) <= half_w && std::abs(q.dot(up)) <= half_h;
+}
+
+vec3 detector_locator::front_normal(const vec3& p) const {
+  if (!cylinder) return axis;
+  const vec3 q = p - center;
+  return -(q - q.dot(axis) * axis).normalized();
 }
 
 int detector_locator::cell(const vec3& p) const {

@@ -60,6 +60,9 @@ class tracer {
     tallies t;
     t.ledger.absorbed_surface.assign(s_.materials().size(), 0);
     t.ledger.absorbed_bulk.assign(s_.media().size(), 0);
+    t.ledger.absorbed_by_surface.assign(s_.surfaces().size(), 0);
+    t.ledger.escaped_by.assign(s_.surfaces().size() + 1, 0);
+    t.ledger.returned_by.assign(s_.entrances().size(), 0);
     for (const auto& d : s_.detectors())
       t.detectors.push_back({d.cell_count(), st_.batches,
                              std::vector<uint64_t>(size_t(d.cell_count()) * st_.batches, 0)});
@@ -108,6 +111,7 @@ class tracer {
     media_stack media = s_.source_media(si);
     double q = mis ? (source_q_[si] > 0.0 ? source_q_[si] : -1.0) : 0.0;
     vec3 o = e.position, d = e.direction;
+    int last_surface = -1;  // the last object surface met, for the ledger's escaped_by
     const auto& surfaces = s_.surfaces();
     const auto& mediums = s_.media();
     const auto& materials = s_.materials();
@@ -130,12 +134,14 @@ class tracer {
       }
       if (!hit) {
         on_segment(o, d, std::numeric_limits<double>::infinity(), o);
-        for (const entrance_port& port : s_.entrances())
-          if (port.crossed_outward(o, d)) {
+        for (size_t port = 0; port < s_.entrances().size(); ++port)
+          if (s_.entrances()[port].crossed_outward(o, d)) {
             ++t.ledger.returned;
+            ++t.ledger.returned_by[port];
             return;
           }
         ++t.ledger.escaped;
+        ++t.ledger.escaped_by[size_t(last_surface + 1)];
         // Far fields see only what escapes: light returned through a port goes back to the
         // source side, not out into the room.
         for (size_t f = 0; f < far_frames_.size(); ++f) {
@@ -148,29 +154,21 @@ class tracer {
       on_segment(o, d, h.t, h.p);
       const surface& sf = surfaces[h.surface];
       const double cos_d = d.dot(h.ng);  // < 0: arriving on the side the normal points to
-      on_hit(h, d, bounces < mis_max_vertices || q < 0.0 ? q : 0.0);
+      const double q_hit = bounces < mis_max_vertices || q < 0.0 ? q : 0.0;
 
       if (sf.detector >= 0) {
-        const detector_locator& df = frames_[sf.detector];
-        const bool front = cos_d < 0.0;
-        if (front) {
-          detector_counts& dc = t.detectors[sf.detector];
-          ++dc.counts[size_t(batch) * dc.cells + size_t(df.cell(h.p))];
-          if (df.n_theta > 0) {
-            detector_counts& ac = t.angular[sf.detector];
-            ++ac.counts[size_t(batch) * ac.cells + size_t(df.angular_cell(h.p, d))];
-          }
-        }
-        if (df.absorbing) {
-          if (front)
-            ++t.ledger.detected;
-          else
-            ++t.ledger.absorbed_detector_back;
-          return;
-        }
+        if (h.attach >= 0) carried_passes(h, d, q_hit, batch, t, on_hit);
+        on_hit(h, d, q_hit);
+        if (detector_pass(sf.detector, h.p, d, cos_d < 0.0, batch, t)) return;
         o = scene::offset_origin(h.p, h.ng, d);  // a virtual plane: pass through
         continue;
       }
+
+      // Detectors lying on the face and receivers counting at it (core/face_attachments.h).
+      const int arrive = cos_d < 0.0 ? 1 : -1;
+      if (h.attach >= 0 && face_events(h, d, arrive, attach_kind::incident, q_hit, batch, t, on_hit))
+        return;
+      on_hit(h, d, q_hit);
 
       if (bounces >= st_.max_bounces) {
         ++t.ledger.terminated;
@@ -180,19 +178,102 @@ class tracer {
 
       const surface_crossing c = resolve_crossing(s_, h, o, d, media);
       const int mat = c.material;
+      last_surface = c.surface;
       const scatter_result r = materials[mat]->sample(c.it, rng);
       if (r.kind == scatter_kind::absorbed) {
+        if (h.attach >= 0) face_events(h, d, arrive, attach_kind::absorbed, q_hit, batch, t, on_hit);
         ++t.ledger.absorbed_surface[mat];
+        ++t.ledger.absorbed_by_surface[size_t(c.surface)];
         return;
       }
       if (r.kind == scatter_kind::transmitted) media = c.after;
       if (mis) q = !r.specular ? 0.0 : q > 0.0 ? q * r.survival : q;
       d = r.dir;
+      if (h.attach >= 0 &&
+          face_events(h, d, d.dot(h.ng) > 0.0 ? 1 : -1, attach_kind::exiting,
+                      bounces < mis_max_vertices || q < 0.0 ? q : 0.0, batch, t, on_hit))
+        return;
       o = scene::offset_origin(h.p, h.ng, d);
     }
   }
 
  private:
+  // A photon at detector di, travelling along dir, hitting its front or its back: counted at
+  // the front; true when the detector stops it (absorbing).
+  bool detector_pass(int di, const vec3& p, const vec3& dir, bool front, int batch, tallies& t) const {
+    const detector_locator& df = frames_[size_t(di)];
+    if (front) {
+      detector_counts& dc = t.detectors[size_t(di)];
+      ++dc.counts[size_t(batch) * dc.cells + size_t(df.cell(p))];
+      if (df.n_theta > 0) {
+        detector_counts& ac = t.angular[size_t(di)];
+        ++ac.counts[size_t(batch) * ac.cells + size_t(df.angular_cell(p, dir))];
+      }
+    }
+    if (!df.absorbing) return false;
+    if (front)
+      ++t.ledger.detected;
+    else
+      ++t.ledger.absorbed_detector_back;
+    return true;
+  }
+
+  // The virtual detectors that detector hit h carries (sharing its surface there) count first.
+  template <class hook>
+  void carried_passes(const ray_hit& h, const vec3& dir, double q, int batch, tallies& t,
+                      hook&& on_hit) const {
+    const face_attachment* a = s_.attachments(h.attach);
+    const uint32_t n = s_.attachment_list_at(h.attach).count;
+    for (uint32_t i = 0; i < n; ++i) {
+      const detector_locator& df = frames_[size_t(a[i].detector)];
+      if (!df.covers(h.p)) continue;
+      ray_hit dh = h;
+      dh.surface = s_.detector_surface(size_t(a[i].detector));
+      dh.attach = -1;
+      dh.ng = df.front_normal(h.p);
+      on_hit(dh, dir, q);
+      detector_pass(a[i].detector, h.p, dir, dir.dot(dh.ng) < 0.0, batch, t);
+    }
+  }
+
+  // The attachments of face hit h at one moment of the photon's interaction: `when` is
+  // incident (arriving from `side` along dir, before the face acts), exiting (leaving into
+  // `side` along dir, after it) or absorbed (by the face, arriving from `side`). Detector
+  // layers on the side concerned are passed (before and after the face acts); receivers of
+  // that kind count. Every count is offered to on_hit as a hit on the detector's surface
+  // record, with a normal the photon travels against. True when a detector stopped the photon.
+  template <class hook>
+  bool face_events(const ray_hit& h, const vec3& dir, int side, attach_kind when, double q, int batch,
+                   tallies& t, hook&& on_hit) const {
+    const face_attachment* a = s_.attachments(h.attach);
+    const uint32_t n = s_.attachment_list_at(h.attach).count;
+    // Arriving, the photon passes the detectors on its side before the face's receivers count
+    // it; leaving, the receivers count it before it passes the detectors beyond.
+    for (int round = 0; round < 2; ++round) {
+      const bool layers = (round == 0) == (when == attach_kind::incident);
+      for (uint32_t i = 0; i < n; ++i) {
+        const face_attachment& at = a[i];
+        if ((at.kind == attach_kind::layer) != layers) continue;
+        ray_hit dh = h;
+        dh.surface = s_.detector_surface(size_t(at.detector));
+        dh.attach = -1;
+        if (layers) {
+          if (when == attach_kind::absorbed || at.side != side) continue;
+          const detector_locator& df = frames_[size_t(at.detector)];
+          if (!df.covers(h.p)) continue;
+          dh.ng = df.front_normal(h.p);
+          on_hit(dh, dir, q);
+          if (detector_pass(at.detector, h.p, dir, dir.dot(dh.ng) < 0.0, batch, t)) return true;
+        } else if (at.kind == when && side_counts(at.side, side)) {
+          dh.ng = dir.dot(h.ng) < 0.0 ? h.ng : vec3(-h.ng);
+          on_hit(dh, dir, q);
+          detector_pass(at.detector, h.p, dir, true, batch, t);  // receivers never stop photons
+        }
+      }
+    }
+    return false;
+  }
+
   const scene& s_;
   const trace_settings& st_;
   std::vector<detector_locator> frames_;
