@@ -20,6 +20,7 @@ add_library(lightguide_core
   integrators/merging_eye.cpp
   integrators/path.cpp
   kernel_estimate.cpp
+  path_filter.cpp
   path_sampler.cpp
   primary_guide.cpp
   receiver_layout.cpp

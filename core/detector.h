@@ -37,6 +37,7 @@ namespace lg {
 
 enum class detector_shape { plane, cylinder };
 struct receiver_pieces;  // core/receiver_layout.h
+struct path_filter;      // core/path_filter.h
 
 struct irradiance_detector {
   std::string id;
@@ -73,7 +74,9 @@ struct irradiance_detector {
   vec3 lum_direction = vec3::UnitZ();
   double lum_half_angle_deg = 0.0;
   std::vector<double> lum_etendue_mm2_sr;  // per cell
-  bool uniformity_of_luminance = false;     // the uniformity metrics are the luminance cells' 
+  bool uniformity_of_luminance = false;     // the uniformity metrics are the luminance cells'
+  // Counts only the photons whose paths pass this filter (spec path_filter; forward only).
+  std::shared_ptr<const path_filter> filter;
   // Fills lum_etendue_mm2_sr for the cells' area and normals (after the frame and cells).
   void compute_luminance_etendue();
   int luminance_cell_count() const { return luminance ? cell_count() : 0; }

@@ -27,25 +27,21 @@ std::vector<photon_path> trace_photon_paths(const scene& s, const trace_settings
   if (st.batches < 2) throw std::invalid_argument("at least two batches are needed");
   _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);  // as every tracing thread (Embree asks for it)
   _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-  const tracer tr(s, st);
+  trace_settings with_records = st;
+  with_records.record_paths = true;
+  const tracer tr(s, with_records);
   tallies t = tr.make_tallies();
   std::vector<photon_path> paths;
   paths.reserve(st.photons);
   for (uint64_t i = st.first_photon; i < st.first_photon + st.photons; ++i) {
-    const photon_ledger before = t.ledger;
     photon_path p;
     tr.trace(i, int(i % uint64_t(st.batches)), t, [](const ray_hit&, const vec3&, double) {},
              [&](const vec3& o, const vec3& d, double length, const vec3& end) {
                if (p.points.empty()) p.points.push_back(o);  // the emission point
                p.points.push_back(std::isfinite(length) ? end : vec3(o + escape_length_mm * d));
              });
-    // The ledger tells where the photon ended: exactly one of its counts went up.
-    const photon_ledger& now = t.ledger;
-    p.fate = now.detected > before.detected       ? photon_fate::detected
-             : now.escaped > before.escaped       ? photon_fate::escaped
-             : now.returned > before.returned     ? photon_fate::returned
-             : now.terminated > before.terminated ? photon_fate::terminated
-                                                  : photon_fate::absorbed;
+    p.fate = t.fate;  // from the channel of the ledger that went up
+    p.record = t.path;
     paths.push_back(std::move(p));
   }
   return paths;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/path_filter.h"
 #include "core/photon_tracer.h"
 
 namespace lg {
@@ -24,6 +25,7 @@ struct photon_path {
   // Emission point, then every hit (detectors a photon passes through included), then where it
   // ended: the absorbing point, or escape_length_mm along its last direction out of the scene.
   std::vector<vec3> points;
+  path_record record;  // what it met, its bounces, last surface and detector cells
 };
 
 // Photons [st.first_photon, st.first_photon + st.photons) on the very random streams that

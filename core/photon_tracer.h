@@ -23,6 +23,8 @@ struct trace_settings {
   // Count the photons crossing each luminance meter's aperture within its acceptance cone
   // (method forward: its meters read photons; the eye-path methods trace meters instead).
   bool meters = false;
+  // Keep each photon's path record (core/path_filter.h; lightguide rays filters on them).
+  bool record_paths = false;
   const std::atomic<bool>* cancel = nullptr;
   // Called on the calling thread about ten times a second with photons done so far.
   std::function<void(uint64_t done, uint64_t total)> progress;

@@ -7,6 +7,8 @@
 #include <limits>
 
 #include "core/interface.h"
+#include "core/path_filter.h"
+#include "core/photon_paths.h"
 #include "core/photon_tracer.h"
 
 namespace lg {
@@ -21,6 +23,12 @@ struct tallies {
   std::vector<detector_counts> meters;      // per luminance meter (forward): photons it accepts
   std::vector<uint64_t> batch_photons;
   uint64_t segments = 0;
+  // Path records (core/path_filter.h): kept while a photon is traced when a detector has a
+  // path_filter or the caller asks for them; scratch, never merged.
+  bool recording = false;
+  path_record path;
+  photon_fate fate = photon_fate::escaped;  // of the last photon traced with records
+  std::vector<int8_t> keeps;  // per detector, this photon: -1 not yet asked, 0 / 1
 
   void merge(const tallies& t) {
     ledger.merge(t.ledger);
@@ -49,7 +57,12 @@ class tracer {
  public:
   // Keeps references to s and st: both must outlive the tracer.
   tracer(const scene& s, const trace_settings& st) : s_(s), st_(st) {
-    for (const auto& d : s.detectors()) frames_.emplace_back(d);
+    for (const auto& d : s.detectors()) {
+      frames_.emplace_back(d);
+      filters_.push_back(d.filter.get());
+      recording_ = recording_ || d.filter != nullptr;
+    }
+    recording_ = recording_ || st.record_paths;
     if (st.meters)
       for (const auto& c : s.cameras())
         if (c.kind == camera_kind::meter)
@@ -88,6 +101,12 @@ class tracer {
       t.far_fields.push_back({f.cell_count(), st_.batches,
                               std::vector<uint64_t>(size_t(f.cell_count()) * st_.batches, 0)});
     t.batch_photons.assign(st_.batches, 0);
+    t.recording = recording_;
+    if (recording_) {
+      t.path.reset(s_.surfaces().size());
+      t.path.hits.reserve(64);
+      t.keeps.assign(s_.detectors().size(), -1);
+    }
     return t;
   }
 
@@ -114,6 +133,31 @@ class tracer {
   template <bool mis = false, class hook, class segment_hook = ignore_segment>
   void trace_photon(uint64_t stream, uint64_t photon, int batch, tallies& t, hook&& on_hit,
                     segment_hook&& on_segment = segment_hook{}) const {
+    if (!t.recording) return trace_path<mis>(stream, photon, batch, t, on_hit, on_segment);
+    // With path records: the photon's fate from its ledger channel, then the counts its
+    // filtered detectors deferred.
+    const photon_ledger& L = t.ledger;
+    const uint64_t detected = L.detected, escaped = L.escaped, returned = L.returned, terminated = L.terminated;
+    t.path.reset(s_.surfaces().size());
+    trace_path<mis>(stream, photon, batch, t, on_hit, on_segment);
+    t.fate = L.detected > detected     ? photon_fate::detected
+             : L.escaped > escaped     ? photon_fate::escaped
+             : L.returned > returned   ? photon_fate::returned
+             : L.terminated > terminated ? photon_fate::terminated
+                                         : photon_fate::absorbed;
+    std::fill(t.keeps.begin(), t.keeps.end(), int8_t(-1));
+    for (const path_record::detector_hit& h : t.path.hits) {
+      if (!h.deferred) continue;
+      int8_t& k = t.keeps[size_t(h.detector)];
+      if (k < 0) k = filters_[size_t(h.detector)]->keeps(t.path, t.fate) ? 1 : 0;
+      if (k) count_front(h.detector, size_t(h.cell), h.angular, h.in_cone, batch, t);
+    }
+  }
+
+ private:
+  template <bool mis, class hook, class segment_hook>
+  void trace_path(uint64_t stream, uint64_t photon, int batch, tallies& t, hook&& on_hit,
+                  segment_hook&& on_segment) const {
     pcg32 rng(st_.seed, stream);
     ++t.batch_photons[batch];
     ++t.ledger.emitted;
@@ -196,6 +240,10 @@ class tracer {
       const surface_crossing c = resolve_crossing(s_, h, o, d, media);
       const int mat = c.material;
       last_surface = c.surface;
+      if (t.recording) {
+        t.path.meet(h.surface);
+        t.path.last_surface = c.surface;  // as the ledger books it (a touching solid's opaque face)
+      }
       const scatter_result r = materials[mat]->sample(c.it, rng);
       if (r.kind == scatter_kind::absorbed) {
         if (h.attach >= 0) face_events(h, d, arrive, attach_kind::absorbed, q_hit, batch, t, on_hit);
@@ -221,17 +269,12 @@ class tracer {
                      tallies& t) const {
     const detector_locator& df = frames_[size_t(di)];
     if (front) {
-      detector_counts& dc = t.detectors[size_t(di)];
       const size_t cell = size_t(df.cell(p));
-      ++dc.counts[size_t(batch) * dc.cells + cell];
-      if (df.luminance && df.in_luminance_cone(-dir, n)) {
-        detector_counts& lc = t.luminance[size_t(di)];
-        ++lc.counts[size_t(batch) * lc.cells + cell];
-      }
-      if (df.n_theta > 0) {
-        detector_counts& ac = t.angular[size_t(di)];
-        ++ac.counts[size_t(batch) * ac.cells + size_t(df.angular_cell(p, dir))];
-      }
+      const bool in_cone = df.luminance && df.in_luminance_cone(-dir, n);
+      const int angular = df.n_theta > 0 ? df.angular_cell(p, dir) : -1;
+      const bool deferred = filters_[size_t(di)] != nullptr;
+      if (t.recording) t.path.hits.push_back({di, int(cell), angular, in_cone, deferred});
+      if (!deferred) count_front(di, cell, angular, in_cone, batch, t);
     }
     if (!df.absorbing) return false;
     if (front)
@@ -271,6 +314,19 @@ class tracer {
       dh.ng = df.front_normal(h.p);
       on_hit(dh, dir, q);
       detector_pass(a[i].detector, h.p, dir, dir.dot(dh.ng) < 0.0, dh.ng, batch, t);
+    }
+  }
+
+  void count_front(int di, size_t cell, int angular, bool in_cone, int batch, tallies& t) const {
+    detector_counts& dc = t.detectors[size_t(di)];
+    ++dc.counts[size_t(batch) * dc.cells + cell];
+    if (in_cone) {
+      detector_counts& lc = t.luminance[size_t(di)];
+      ++lc.counts[size_t(batch) * lc.cells + cell];
+    }
+    if (angular >= 0) {
+      detector_counts& ac = t.angular[size_t(di)];
+      ++ac.counts[size_t(batch) * ac.cells + size_t(angular)];
     }
   }
 
@@ -315,6 +371,8 @@ class tracer {
   const scene& s_;
   const trace_settings& st_;
   std::vector<detector_locator> frames_;
+  std::vector<const path_filter*> filters_;  // per detector, its path_filter or none
+  bool recording_ = false;
   struct meter_disc {
     vec3 centre, axis;  // the aperture's centre; where the meter looks (unit)
     double radius2, cos_half;

@@ -7,6 +7,7 @@ add_library(lightguide_spec
   generators/prism_film_pipe.cpp
   mesh_cgal.cpp
   mesh_io.cpp
+  path_filter_spec.cpp
   scene_checks.cpp
   scene_obj.cpp
   spec_detectors.cpp

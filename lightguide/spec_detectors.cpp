@@ -51,6 +51,14 @@
 //     "luminance" computes the uniformity metrics on the luminance cells.
 //   luminance_meter under method forward: counts the photons crossing its aperture (it needs
 //     aperture_radius_mm > 0) within its cone: flux over the etendue pi a^2 pi sin^2(half angle).
+//   irradiance_plane, cylinder_surface and surface_receiver may add path_filter (object,
+//     none): the detector counts only the photons whose paths pass it, e.g. the light that
+//     came via the end mirror: hit (array of names the path met; "!NAME": never met), fate
+//     (detected | absorbed | escaped | returned | terminated), min_bounces (integer >= 0), last
+//     (a name or an array: what the light met last; "none": nothing), detector ({"id": an
+//     earlier detector, "cells": [x0, x1, y0, y1], inclusive cell indices, optional}); names
+//     are "GEOMETRY_ID/ROLE" or a geometry id (lightguide/path_filter_spec.h). It changes no
+//     photon (an absorbing detector still stops every one). Needs method forward.
 //   Both may add angular_cells ([n_theta, n_phi], n_theta in [1, 180], n_phi in [1, 360],
 //     none): the photons counted also binned by the direction they arrive from (theta from
 //     the front normal in equal-angle bins over [0, 90], phi from local x towards y over
@@ -80,6 +88,7 @@
 #include <functional>
 
 #include "core/receiver_layout.h"
+#include "lightguide/path_filter_spec.h"
 #include "lightguide/spec_build.h"
 
 namespace lg {
@@ -404,6 +413,71 @@ void read_luminance(const spec_node& entry, irradiance_detector& d) {
   }
 }
 
+void read_path_filter(const spec_node& entry, irradiance_detector& d, const build_state& st) {
+  if (!entry.has("path_filter")) return;
+  const spec_node n = entry.child("path_filter");
+  n.require_object();
+  if (solver_method_of(entry) != "forward")
+    entry.fail_key("path_filter", "sorts the photons by their whole paths, which only method 'forward' "
+                                  "counts so (its detector counts wait for the photon's end)");
+  path_filter f;
+  const auto names = [&](const std::string& key, auto&& add) {
+    if (!n.has(key)) return;
+    const spec_node v = n.child(key);
+    const auto one = [&](const spec_node& e) {
+      if (!e.is_string()) e.fail("must be a name, got " + json_type_name(e.value()));
+      try {
+        add(e.value().get<std::string>());
+      } catch (const path_filter_error& x) {
+        e.fail(x.what());
+      }
+    };
+    if (v.is_array()) {
+      if (v.size() == 0) v.fail("must name at least one surface");
+      for (size_t i = 0; i < v.size(); ++i) one(v.element(i));
+    } else {
+      one(v);
+    }
+  };
+  names("hit", [&](const std::string& s) { add_hit(f, st.scn, s); });
+  names("last", [&](const std::string& s) { add_last(f, st.scn, s); });
+  if (n.has("fate")) {
+    try {
+      set_fate(f, n.string("fate"));
+    } catch (const path_filter_error& x) {
+      n.fail_key("fate", x.what());
+    }
+  }
+  f.min_bounces = int(n.integer_in("min_bounces", 0, 0, 100'000'000));
+  if (n.has("detector")) {
+    const spec_node dn = n.child("detector");
+    dn.require_object();
+    const std::string id = dn.string("id");
+    try {
+      set_detector(f, st.scn, id, "");
+    } catch (const path_filter_error& x) {
+      dn.fail_key("id", std::string(x.what()) + "; it must come before this one in the list");
+    }
+    if (dn.has("cells")) {
+      const spec_node c = dn.child("cells");
+      const json& v = c.value();
+      if (!v.is_array() || v.size() != 4) c.fail("must be [x0, x1, y0, y1] (inclusive cell indices)");
+      int k[4];
+      for (size_t i = 0; i < 4; ++i) {
+        if (!v[i].is_number_integer()) c.element(i).fail("must be an integer cell index");
+        k[i] = v[i].get<int>();
+      }
+      try {
+        set_detector_cells(f, st.scn.detectors()[size_t(f.detector)], k[0], k[1], k[2], k[3]);
+      } catch (const path_filter_error& x) {
+        c.fail(x.what());
+      }
+    }
+  }
+  if (f.empty()) n.fail("keeps every path: give hit, fate, min_bounces, last or detector");
+  d.filter = std::make_shared<const path_filter>(std::move(f));
+}
+
 void read_uniformity_keys(const spec_node& entry, const irradiance_detector& d) {
   if (entry.has("uniformity_targets")) {
     const spec_node t = entry.child("uniformity_targets");
@@ -536,6 +610,7 @@ void read_surface_receiver(const spec_node& entry, build_state& st) {
                                                                        : output_kind::irradiance);
   read_uniformity_keys(entry, d);
   read_luminance(entry, d);
+  read_path_filter(entry, d, st);
   entry.has("derived");  // output only: the frame below
   json frame = {{"shape", d.shape == detector_shape::cylinder ? "cylinder" : "plane"},
                 {"center", {d.center.x(), d.center.y(), d.center.z()}},
@@ -591,6 +666,7 @@ void read_detector_entry(const spec_node& entry, build_state& st) {
   if (entry.has("angular_cells")) read_angular_cells(entry, d);
   read_uniformity_keys(entry, d);
   read_luminance(entry, d);
+  read_path_filter(entry, d, st);
   st.scn.add_detector(std::move(d));
 }
 

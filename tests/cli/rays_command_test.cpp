@@ -151,4 +151,43 @@ TEST(rays_command, says_when_the_light_misses_everything_and_refuses_bad_input) 
   EXPECT_NE(zero.out.find("--photons"), std::string::npos) << zero.out;
 }
 
+// The filters pick the run's own photons: counted against the ledger and the detector of a
+// forward run of the same photons, they match exactly.
+TEST(rays_command, filters_agree_with_the_ledger_of_the_same_photons) {
+  const fs::path dir = lg::test::fresh_dir("rays_test", "filters");
+  const int n = 20000;
+  const auto run = run_lightguide("run " + bar.string() + " --photons " + std::to_string(n) + " --seed 5 -q -o " +
+                                  (dir / "run").string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  const nlohmann::json s = nlohmann::json::parse(lg::test::read_text(dir / "run" / "summary.json"));
+  const double per_photon = s["ledger"]["emitted_lm"].get<double>() / n;
+  const auto photons = [&](const nlohmann::json& lm) { return size_t(std::llround(lm.get<double>() / per_photon)); };
+  // "all of them" (or the single filter's line) says how many passed.
+  const auto passed = [&](const std::string& args) {
+    const auto r = run_lightguide("rays " + bar.string() + " -n " + std::to_string(n) + " --seed 5 " + args +
+                                  " -o " + (dir / "f.obj").string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    const size_t at = r.out.find("photon paths");
+    return at == std::string::npos ? size_t(0) : size_t(std::stoul(r.out.substr(r.out.rfind(": ", at) + 2)));
+  };
+  const auto& L = s["ledger"];
+  EXPECT_EQ(passed("--fate escaped --last bar/end_face"), photons(L["escaped_by"]["bar/end_face"]));
+  EXPECT_EQ(passed("--fate escaped --last bar/side_faces"), photons(L["escaped_by"]["bar/side_faces"]));
+  EXPECT_EQ(passed("--fate absorbed --last bar.back_reflector"), photons(L["absorbed_by"]["bar.back_reflector/surface"]));
+  EXPECT_GT(photons(L["absorbed_by"]["bar.back_reflector/surface"]), 10u);
+  ASSERT_TRUE(L["escaped_by"].contains("none"));
+  EXPECT_EQ(passed("--fate escaped --last none"), photons(L["escaped_by"]["none"]));
+  EXPECT_EQ(passed("--detector front"), s["detectors"]["front"]["photons"].get<size_t>());
+  // Met the end mirror or not: the two add up to every photon.
+  EXPECT_EQ(passed("--hit bar.end_mirror") + passed("--hit !bar.end_mirror"), size_t(n));
+  EXPECT_LT(passed("--hit bar.end_mirror --min-bounces 20"), passed("--hit bar.end_mirror"));
+  // --keep writes fewer than pass; an unknown surface is an error naming the valid ones.
+  const auto r = run_lightguide("rays " + bar.string() + " -n 2000 --fate detected --keep 10 -o " + (dir / "k.obj").string());
+  EXPECT_NE(r.out.find(": 10 photon paths"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("drawn: the first 10 of them (--keep)"), std::string::npos) << r.out;
+  const auto bad = run_lightguide("rays " + bar.string() + " --hit bar/roof -o " + (dir / "b.obj").string());
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("no surface 'bar/roof' (surfaces: bar/entrance_face"), std::string::npos) << bad.out;
+}
+
 }  // namespace

@@ -25,7 +25,7 @@ target_sources(lightguide_tests PRIVATE ies_spec_test.cpp)
 target_sources(lightguide_tests PRIVATE printed_dots_test.cpp)
 target_sources(lightguide_tests PRIVATE ray_file_spec_test.cpp)
 target_sources(lightguide_tests PRIVATE coincident_detector_test.cpp surface_receiver_test.cpp ledger_places_test.cpp
-  forward_luminance_test.cpp)
+  forward_luminance_test.cpp path_filter_test.cpp)
 target_compile_definitions(lightguide_tests PRIVATE LIGHTGUIDE_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
 target_sources(lightguide_tests PRIVATE file_limits_test.cpp)
 target_link_libraries(lightguide_tests PRIVATE lightguide_analysis)
